@@ -1,0 +1,47 @@
+project('caustics', ['c', 'cpp'],
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 1.0.0',
+  default_options : [
+    'c_std=c17',
+    'cpp_std=c++17',
+    'warning_level=3',
+    'buildtype=debugoptimized',
+    'b_ndebug=if-release',
+  ])
+
+cc = meson.get_compiler('c')
+add_project_arguments(cc.get_supported_arguments([
+    '-D_POSIX_C_SOURCE=200809L',
+    '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes',
+    '-Wno-unused-parameter',
+  ]), language : 'c')
+
+m_dep = cc.find_library('m', required : true)
+threads_dep = dependency('threads')
+vulkan_dep = dependency('vulkan', version : '>= 1.3')
+stb_dep = dependency('stb')
+tinygltf_dep = dependency('tinygltf')
+glfw_dep = dependency('glfw3', required : get_option('viewer'))
+glslang = find_program('glslangValidator')
+
+conf = configuration_data()
+conf.set_quoted('CAUSTICS_VERSION', meson.project_version())
+conf.set('CAUSTICS_HAVE_VIEWER', glfw_dep.found() ? 1 : 0)
+configure_file(output : 'caustics_config.h', configuration : conf)
+config_inc = include_directories('.')
+
+src_inc = include_directories('src')
+
+# Modules, in the one-way order of the data: scene -> optics -> trace -> gpu -> io.
+subdir('src/common')
+subdir('src/scene')
+subdir('src/optics')
+subdir('src/trace')
+subdir('shaders')
+subdir('src/io')
+subdir('src/gpu')
+subdir('src/view')
+subdir('src/cli')
+subdir('tools')
+subdir('tests')

@@ -1,0 +1,67 @@
+/* Command-line front end: one function per sub-command, and the option parsing they share.
+ *
+ * Every sub-command returns the process exit code (DESIGN §10): 0, 1 (runtime failure) or
+ * 2 (bad input), and prints one line on stderr on failure. Options shared by the commands
+ * that load a scene (--light-dir, --plane, --material, --ior, --dispersion) go through
+ * cli_scene_option(); numbers through the cli_parse_* helpers, which reject trailing
+ * garbage, NaN, infinities and values out of range. */
+#ifndef CAUSTICS_CLI_H
+#define CAUSTICS_CLI_H
+
+#include <stdbool.h>
+
+#include "common/diag.h"
+#include "common/vec3.h"
+#include "optics/optics.h"
+#include "scene/scene.h"
+
+#define CLI_DEFAULT_SCENE "models/brilliant.gltf"
+
+int cli_info(int argc, char **argv);
+int cli_trace(int argc, char **argv);
+int cli_render(int argc, char **argv);
+int cli_bench(int argc, char **argv);
+int cli_view(int argc, char **argv);
+int cli_bench_trace(int argc, char **argv);
+int cli_bench_render(int argc, char **argv);
+
+/* Scene overrides given on the command line; zero = none. */
+typedef struct cli_scene_opts {
+    const char *scene_path;       /* NULL → the default scene */
+    bool has_light_dir;
+    vec3 light_dir;
+    bool has_plane;
+    vec3 plane_normal;
+    double plane_d;
+    bool has_material;
+    optics_ior_model material;    /* --material NAME */
+    bool has_ior;
+    double ior;                   /* --ior */
+    bool has_dispersion;
+    double dispersion;            /* --dispersion */
+} cli_scene_opts;
+
+/* If argv[*i] is one of the shared scene options, consumes it (and its value), advances *i
+ * past it and returns 1; returns 0 when it is not one; -1 with d filled on a bad value. */
+int cli_scene_option(cli_scene_opts *o, int argc, char **argv, int *i, cx_diag *d);
+/* Help text lines for the shared scene options. */
+const char *cli_scene_options_help(void);
+/* Loads the scene (default scene when none given) and applies the overrides. */
+cx_status cli_load_scene(const cli_scene_opts *o, scene *s, cx_diag *d);
+/* The n(λ) model for caster `c` after the overrides. */
+optics_ior_model cli_caster_ior(const cli_scene_opts *o, const scene_caster *c);
+/* Path of the default scene: next to the executable's source tree, or the installed copy. */
+const char *cli_default_scene_path(void);
+
+/* Strict number parsing: the whole string, finite, within [lo, hi]. `what` names the option. */
+cx_status cli_parse_double(const char *s, double lo, double hi, const char *what, double *out,
+                           cx_diag *d);
+cx_status cli_parse_int(const char *s, long lo, long hi, const char *what, long *out, cx_diag *d);
+/* Exactly `n` comma-separated finite numbers. */
+cx_status cli_parse_doubles(const char *s, int n, const char *what, double *out, cx_diag *d);
+/* The value of option argv[*i]: advances *i, or fails when it is missing. */
+cx_status cli_option_value(int argc, char **argv, int *i, const char **value, cx_diag *d);
+/* 1 when arg is -h or --help. */
+bool cli_is_help(const char *arg);
+
+#endif

@@ -1,0 +1,198 @@
+#include "cli/cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "caustics_config.h"
+
+bool cli_is_help(const char *arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0; }
+
+cx_status cli_option_value(int argc, char **argv, int *i, const char **value, cx_diag *d)
+{
+    if (*i + 1 >= argc)
+        return diag_fail(d, CX_INPUT, "option %s needs a value", argv[*i]);
+    *i += 1;
+    *value = argv[*i];
+    return CX_OK;
+}
+
+cx_status cli_parse_double(const char *s, double lo, double hi, const char *what, double *out,
+                           cx_diag *d)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v))
+        return diag_fail(d, CX_INPUT, "%s: '%s' is not a finite number", what, s);
+    if (v < lo || v > hi)
+        return diag_fail(d, CX_INPUT, "%s: %g is outside [%g, %g]", what, v, lo, hi);
+    *out = v;
+    return CX_OK;
+}
+
+cx_status cli_parse_int(const char *s, long lo, long hi, const char *what, long *out, cx_diag *d)
+{
+    char *end = NULL;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end != '\0' || errno == ERANGE)
+        return diag_fail(d, CX_INPUT, "%s: '%s' is not an integer", what, s);
+    if (v < lo || v > hi)
+        return diag_fail(d, CX_INPUT, "%s: %ld is outside [%ld, %ld]", what, v, lo, hi);
+    *out = v;
+    return CX_OK;
+}
+
+cx_status cli_parse_doubles(const char *s, int n, const char *what, double *out, cx_diag *d)
+{
+    const char *p = s;
+    for (int k = 0; k < n; k++) {
+        char *end = NULL;
+        errno = 0;
+        double v = strtod(p, &end);
+        if (end == p || errno == ERANGE || !isfinite(v))
+            return diag_fail(d, CX_INPUT, "%s: '%s' is not %d comma-separated finite numbers",
+                             what, s, n);
+        out[k] = v;
+        p = end;
+        if (k + 1 < n) {
+            if (*p != ',')
+                return diag_fail(d, CX_INPUT, "%s: '%s' is not %d comma-separated numbers", what,
+                                 s, n);
+            p++;
+        }
+    }
+    if (*p != '\0')
+        return diag_fail(d, CX_INPUT, "%s: '%s' has more than %d numbers", what, s, n);
+    return CX_OK;
+}
+
+static cx_status parse_plane(cli_scene_opts *o, const char *v, cx_diag *d)
+{
+    if (strncmp(v, "y=", 2) == 0) {
+        double h;
+        if (cli_parse_double(v + 2, -1e12, 1e12, "--plane", &h, d) != CX_OK)
+            return d->status;
+        o->plane_normal = vec3_make(0, 1, 0);
+        o->plane_d = h;
+    } else {
+        double p[4];
+        if (cli_parse_doubles(v, 4, "--plane nx,ny,nz,d", p, d) != CX_OK)
+            return d->status;
+        vec3 n = vec3_make(p[0], p[1], p[2]);
+        double len = vec3_length(n);
+        if (!(len > 0.0) || !isfinite(len))
+            return diag_fail(d, CX_INPUT, "--plane: the normal (%g, %g, %g) has no direction",
+                             p[0], p[1], p[2]);
+        o->plane_normal = vec3_scale(n, 1.0 / len);
+        o->plane_d = p[3] / len;
+    }
+    o->has_plane = true;
+    return CX_OK;
+}
+
+int cli_scene_option(cli_scene_opts *o, int argc, char **argv, int *i, cx_diag *d)
+{
+    const char *arg = argv[*i];
+    const char *v = NULL;
+    if (strcmp(arg, "--light-dir") == 0) {
+        double p[3];
+        if (cli_option_value(argc, argv, i, &v, d) || cli_parse_doubles(v, 3, arg, p, d))
+            return -1;
+        vec3 dir = vec3_make(p[0], p[1], p[2]);
+        double len = vec3_length(dir);
+        if (!(len > 1e-300) || !isfinite(len)) {
+            diag_fail(d, CX_INPUT, "--light-dir: (%g, %g, %g) has no direction", p[0], p[1], p[2]);
+            return -1;
+        }
+        o->light_dir = vec3_scale(dir, 1.0 / len);
+        o->has_light_dir = true;
+        return 1;
+    }
+    if (strcmp(arg, "--plane") == 0)
+        return cli_option_value(argc, argv, i, &v, d) || parse_plane(o, v, d) ? -1 : 1;
+    if (strcmp(arg, "--material") == 0) {
+        if (cli_option_value(argc, argv, i, &v, d))
+            return -1;
+        if (!optics_ior_preset(v, &o->material)) {
+            diag_fail(d, CX_INPUT, "--material: unknown material '%s' (known: %s)", v,
+                      optics_ior_preset_names());
+            return -1;
+        }
+        o->has_material = true;
+        return 1;
+    }
+    if (strcmp(arg, "--ior") == 0) {
+        if (cli_option_value(argc, argv, i, &v, d) ||
+            cli_parse_double(v, 1.0, 10.0, arg, &o->ior, d))
+            return -1;
+        o->has_ior = true;
+        return 1;
+    }
+    if (strcmp(arg, "--dispersion") == 0) {
+        if (cli_option_value(argc, argv, i, &v, d) ||
+            cli_parse_double(v, 0.0, 100.0, arg, &o->dispersion, d))
+            return -1;
+        o->has_dispersion = true;
+        return 1;
+    }
+    return 0;
+}
+
+const char *cli_scene_options_help(void)
+{
+    return "  --light-dir X,Y,Z    direction the light travels (overrides the file's light)\n"
+           "  --plane NX,NY,NZ,D   receiving plane: points with N.x = D\n"
+           "  --plane y=H          horizontal receiving plane at height H\n"
+           "  --material NAME      n(lambda) from a preset: diamond, n-bk7, fused-silica,\n"
+           "                       sapphire, rutile, moissanite\n"
+           "  --ior N              the casters' n_d (KHR_materials_ior), 1..10\n"
+           "  --dispersion D       the casters' KHR_materials_dispersion (20 / Abbe number)\n";
+}
+
+const char *cli_default_scene_path(void)
+{
+    /* A source-tree checkout first (the build knows where it is), then the working directory. */
+    static const char *candidates[] = {CAUSTICS_SOURCE_DIR "/" CLI_DEFAULT_SCENE, CLI_DEFAULT_SCENE};
+    for (size_t k = 0; k < sizeof candidates / sizeof candidates[0]; k++)
+        if (access(candidates[k], R_OK) == 0)
+            return candidates[k];
+    return candidates[0];
+}
+
+cx_status cli_load_scene(const cli_scene_opts *o, scene *s, cx_diag *d)
+{
+    const char *path = o->scene_path ? o->scene_path : cli_default_scene_path();
+    if (scene_load(path, &(scene_load_desc){0}, s, d) != CX_OK)
+        return d->status;
+    if (o->has_light_dir && scene_set_light_direction(s, o->light_dir, d) != CX_OK)
+        goto fail;
+    if (o->has_plane && scene_set_plane(s, o->plane_normal, o->plane_d, d) != CX_OK)
+        goto fail;
+    return CX_OK;
+fail:
+    scene_free(s);
+    return d->status;
+}
+
+optics_ior_model cli_caster_ior(const cli_scene_opts *o, const scene_caster *c)
+{
+    if (o->has_material) {
+        optics_ior_model m = o->material;
+        /* --ior / --dispersion on top of a preset turn it into the KHR law with those values. */
+        if (o->has_ior || o->has_dispersion) {
+            double n_d = o->has_ior ? o->ior : optics_ior(&m, OPTICS_LAMBDA_D_NM);
+            double disp = o->has_dispersion ? o->dispersion : 20.0 / optics_abbe_number(&m);
+            m = optics_make_khr_ior(n_d, disp);
+        }
+        return m;
+    }
+    double n_d = o->has_ior ? o->ior : c->material.ior;
+    double disp = o->has_dispersion ? o->dispersion : c->material.dispersion;
+    return optics_make_khr_ior(n_d, disp);
+}

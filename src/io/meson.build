@@ -1,0 +1,6 @@
+# Image writers and JSON output. Depends on nothing above it.
+io_sources = files('json.c')
+io_lib = static_library('cx_io', io_sources,
+  include_directories : src_inc,
+  dependencies : [common_dep, stb_dep])
+io_dep = declare_dependency(link_with : io_lib, dependencies : [common_dep, stb_dep])

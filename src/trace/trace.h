@@ -1,0 +1,105 @@
+/* The exact CPU beam tracer (DESIGN §4): a scene and a set of wavelength samples in,
+ * exit beams grouped into batches out.
+ *
+ *     trace_result r = {0};
+ *     trace_desc desc = { .scene = &s, .samples = &samples };   // zero = defaults
+ *     if (trace_run(&desc, &r, &d) != CX_OK) ...
+ *     ... use r.beams, r.batches, r.batch_vertices ...
+ *     trace_result_free(&r);
+ *
+ * trace_run may be called again on the same result to reuse its storage (the viewer does,
+ * every time the light moves). Fluxes are luminous: the light's spectrum weighted by ȳ,
+ * in the light's units × m² (lux · m² = lumen for a directional light). */
+#ifndef CAUSTICS_TRACE_H
+#define CAUSTICS_TRACE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "common/diag.h"
+#include "common/vec3.h"
+#include "optics/optics.h"
+#include "scene/scene.h"
+
+#define TRACE_DEFAULT_DEPTH 8
+#define TRACE_DEFAULT_MIN_FLUX 1e-6
+
+typedef struct trace_desc {
+    const scene *scene;
+    const optics_samples *samples;   /* wavelength samples, with their colour weights */
+    const optics_ior_model *ior;     /* per caster override; NULL = from the caster's material */
+    int depth;                       /* 0 → TRACE_DEFAULT_DEPTH: interactions inside per path */
+    double min_flux;                 /* 0 → default; < 0 → no cut-off. Relative to incident flux */
+    bool polarization_off;           /* true: unpolarised averages at every interface */
+    long max_beams;                  /* 0 → default; beams beyond are cut off and counted */
+} trace_desc;
+
+/* One event of a path: the face and what happened there. */
+typedef struct trace_event {
+    int32_t face;
+    int32_t kind; /* 'T' refraction through, 'R' reflection at */
+} trace_event;
+
+/* An exit beam: a convex polygon on its exit face, leaving along dir. */
+typedef struct trace_beam {
+    int32_t sample;        /* wavelength sample index */
+    int32_t caster;
+    int32_t batch;         /* index into trace_result.batches */
+    int32_t vertex_first;  /* into trace_result.vertices */
+    int32_t vertex_count;
+    int32_t event_first;   /* into trace_result.events: the path signature */
+    int32_t event_count;
+    bool reaches_plane;
+    vec3 dir;              /* unit, world space */
+    double flux;           /* luminous flux carried */
+    double stokes[4];      /* S0 = flux */
+    double optical_path;   /* length travelled inside, world units */
+} trace_beam;
+
+/* A batch: exit beams with one path signature in consecutive samples sample_first ..
+ * sample_first + sample_count − 1 (DESIGN §4.4). Their polygons have matched vertices:
+ * batch_vertices[vertex_first + s * vertex_count + i] is vertex i of the beam of sample
+ * sample_first + s (degenerate, repeated vertices where one neighbour lacks a label). The
+ * samples just outside the run are the virtual black ends; the GPU extrapolates them. */
+typedef struct trace_batch {
+    int32_t sample_first;
+    int32_t sample_count;
+    int32_t vertex_count;  /* per sample, after matching */
+    int32_t vertex_first;  /* into trace_result.batch_vertices */
+    int32_t beam_first;    /* beams of the batch are beams[beam_first + s], s < sample_count */
+    bool blend_convex;     /* every Minkowski blend between neighbours is convex */
+} trace_batch;
+
+typedef struct trace_stats {
+    double incident_flux;  /* intercepted by the casters' silhouettes, before any reflection */
+    double exit_flux;      /* Σ exit beam flux (external reflections included) */
+    double plane_flux;     /* the part of exit_flux whose beams reach the plane */
+    double absorbed_flux;  /* Beer–Lambert inside */
+    double cutoff_flux;    /* depth, min-flux and beam-budget cut-offs */
+    long beams, batches;
+    long cut_by_depth, cut_by_flux, cut_by_budget;
+    int traced_samples;    /* 1 when the material has no dispersion, whatever N was asked */
+    double trace_ms;
+} trace_stats;
+
+typedef struct trace_result {
+    int beam_count, beam_capacity;
+    trace_beam *beams;     /* grouped by batch, in sample order inside a batch */
+    int vertex_count, vertex_capacity;
+    vec3 *vertices;        /* beams' own polygons, world space */
+    int event_count, event_capacity;
+    trace_event *events;
+    int batch_count, batch_capacity;
+    trace_batch *batches;
+    int batch_vertex_count, batch_vertex_capacity;
+    vec3 *batch_vertices;
+    trace_stats stats;
+    struct trace_scratch *scratch; /* reused between runs */
+} trace_result;
+
+cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d);
+void trace_result_free(trace_result *r);
+/* Writes a path signature such as "T3 R5 T2" into buf; returns buf. */
+const char *trace_path_string(const trace_result *r, const trace_beam *b, char *buf, int size);
+
+#endif
