@@ -12,7 +12,7 @@ project('caustics', ['c', 'cpp'],
 
 cc = meson.get_compiler('c')
 add_project_arguments(cc.get_supported_arguments([
-    '-D_POSIX_C_SOURCE=200809L',
+    '-D_DEFAULT_SOURCE',
     '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes',
     '-Wno-unused-parameter',
   ]), language : 'c')

@@ -12,6 +12,10 @@
 
 #include <stdarg.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum cx_status {
     CX_OK = 0,
     CX_RUNTIME = 1, /* the machine failed us: no device, out of memory, I/O error on output */
@@ -31,5 +35,9 @@ void diag_print(const cx_diag *d);
 /* Prints "caustics: warning: <message>" on stderr unless warnings are silenced. */
 void diag_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 void diag_set_quiet(int quiet);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

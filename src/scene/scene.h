@@ -107,6 +107,7 @@ typedef struct scene {
     scene_plane plane;
     scene_plane_source plane_source;
     int ignored_primitive_count; /* non-triangle or non-caster primitives */
+    char open_mesh_note[160];    /* first open transparent mesh, while loading */
 } scene;
 
 typedef struct scene_load_desc {
