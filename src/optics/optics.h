@@ -58,7 +58,12 @@ double optics_abbe_number(const optics_ior_model *m);
 /* One dielectric interface, light going from index n1 into n2, cos_i = cos θ_i ∈ [0, 1].
  * Power coefficients for the beam's flux (T = 1 − R exactly, the beam's cross-section change
  * is the geometry's business). Under TIR, r_s = r_p = 1 and the reflected s and p waves
- * pick up phases φ_s, φ_p; `retardance` = φ_s − φ_p. */
+ * pick up phases φ_s, φ_p; `retardance` = φ_s − φ_p.
+ * Convention (fresnel.c): fields exp(i(ωt − k·r)), every beam's frame (s, p = d × s) with s
+ * shared by the incident, reflected and refracted beams, so r_p = −r_s at normal incidence.
+ * Under TIR tan(φ_s/2) = √(sin²θ − n²)/cos θ, tan(φ_p/2) = √(sin²θ − n²)/(n² cos θ), n = n2/n1,
+ * hence retardance ∈ (−π, 0]; outside TIR the amplitudes are real and retardance is 0 (same
+ * sign) or π (opposite signs). Exactly at the critical angle the interface counts as TIR. */
 typedef struct optics_fresnel {
     double r_s, r_p;   /* reflectance per polarisation */
     double t_s, t_p;   /* transmittance per polarisation, 1 − r */
@@ -73,7 +78,8 @@ double optics_fresnel_unpolarized(double cos_i, double n1, double n2);
 
 /* ---- polarisation: Stokes vectors and Mueller matrices -------------------------------- */
 
-/* Stokes vector (S0 = flux, S1, S2, S3) in a frame (s, p) perpendicular to the direction. */
+/* Stokes vector (S0 = flux, S1, S2, S3) in a frame (s, p) perpendicular to the direction:
+ * S1 = |E_s|² − |E_p|² (S1 > 0 = s-polarised), S2 = 2 Re(E_s* E_p), S3 = 2 Im(E_s* E_p). */
 typedef struct optics_stokes {
     double s[4];
 } optics_stokes;
@@ -113,7 +119,8 @@ void optics_xyz_to_linear_srgb(const double xyz[3], double rgb[3]);
  *
  * rgb[k]: c_k = ∫ h_k S cmf dλ → linear sRGB, normalised so that Σ_k luminance(c_k) = 1,
  *         hence Σ_k c_k = the light's colour at unit luminance (D65 → 1, 1, 1).
- * luminance[k] = ∫ h_k S ȳ / ∫ S ȳ, the share of the light's luminous flux that sample k carries. */
+ * luminance[k] = ∫ h_k S ȳ / ∫ S ȳ, the share of the light's luminous flux that sample k carries.
+ * The integrals are exact over the piecewise-linear tables (D65 then sums to 1 within 5e-4). */
 typedef struct optics_samples_desc {
     int count;              /* 0 → 3 */
     const double *lambdas;  /* optional explicit wavelengths, nm */

@@ -1,0 +1,134 @@
+/* Exact dielectric Fresnel coefficients and the Mueller calculus of one interface.
+ *
+ * Conventions (stated once, used by every function here):
+ * - Fields are written exp(i(ωt − k·r)); a phase φ means the reflected amplitude is |r|·e^{iφ}.
+ * - Each beam has the frame (s, p, d) with s = the interface normal × d normalised (shared by
+ *   the incident, reflected and refracted beams) and p = d × s. In that frame the amplitude
+ *   coefficients are r_s = (n1 cos θi − n2 cos θt)/(n1 cos θi + n2 cos θt) and
+ *   r_p = (n2 cos θi − n1 cos θt)/(n2 cos θi + n1 cos θt), so at normal incidence r_p = −r_s
+ *   (a mirror flips the handedness of the frame).
+ * - Stokes: S0 = |E_s|² + |E_p|², S1 = |E_s|² − |E_p|² (S1 > 0 = s-polarised),
+ *   S2 = 2 Re(E_s* E_p), S3 = 2 Im(E_s* E_p).
+ * Born & Wolf §1.5 and Azzam & Bashara §4 give the same laws with other sign choices. */
+#include "optics/optics.h"
+
+#include <assert.h>
+#include <math.h>
+
+static const double optics_pi = 3.14159265358979323846;
+
+/* Identical media: no interface at all. */
+static optics_fresnel fresnel_none(double cos_i)
+{
+    return (optics_fresnel){.t_s = 1.0, .t_p = 1.0, .cos_t = cos_i};
+}
+
+/* Total internal reflection, n = n2/n1 < 1, sin θ > n: |r_s| = |r_p| = 1 with
+ *     tan(φ_s/2) = √(sin²θ − n²)/cos θ,   tan(φ_p/2) = √(sin²θ − n²)/(n² cos θ).
+ * √(sin²θ − n²) = n √(η² sin²θ − 1) with η = 1/n; minus_cos2_t is η² sin²θ − 1 ≥ 0. */
+static optics_fresnel fresnel_tir(double cos_i, double n, double minus_cos2_t)
+{
+    double q = n * sqrt(minus_cos2_t);
+    double phi_s = 2.0 * atan2(q, cos_i);
+    double phi_p = 2.0 * atan2(q, n * n * cos_i);
+    return (optics_fresnel){.r_s = 1.0, .r_p = 1.0, .retardance = phi_s - phi_p, .tir = true};
+}
+
+/* Makes r + t = 1 to rounding while keeping the smaller of the two (the one that 1 − x would
+ * ruin by cancellation) at full relative accuracy: both r and t come from closed forms. */
+static void split_power(double r, double t, double *r_out, double *t_out)
+{
+    if (r <= t) {
+        *r_out = r;
+        *t_out = 1.0 - r;
+    } else {
+        *r_out = 1.0 - t;
+        *t_out = t;
+    }
+}
+
+optics_fresnel optics_fresnel_dielectric(double cos_i, double n1, double n2)
+{
+    assert(n1 > 0.0 && n2 > 0.0);
+    cos_i = cos_i > 0.0 ? fmin(cos_i, 1.0) : 0.0; /* also maps NaN to grazing */
+    if (n1 == n2)
+        return fresnel_none(cos_i);
+    double eta = n1 / n2;
+    /* cos²θt = 1 − η² sin²θi = (1 − η sin θi)(1 + η sin θi): no cancellation near the critical
+     * angle beyond the rounding of η sin θi itself; sin²θi = (1 − cos)(1 + cos) likewise. */
+    double eta_sin = eta * sqrt((1.0 - cos_i) * (1.0 + cos_i));
+    double cos2_t = (1.0 - eta_sin) * (1.0 + eta_sin);
+    if (cos2_t <= 0.0)
+        return fresnel_tir(cos_i, n2 / n1, -cos2_t);
+    double cos_t = sqrt(cos2_t);
+    /* Amplitudes with the cancelling numerators rewritten exactly:
+     *   n1 cos θi − n2 cos θt = (n1² − n2²) / (n1 cos θi + n2 cos θt)
+     *   n2 cos θi − n1 cos θt = (n1² − n2²)(n1² − cos²θi (n1² + n2²))
+     *                            / (n2² (n2 cos θi + n1 cos θt))
+     * The second vanishes at Brewster's angle, tan θB = n2/n1. Denominators are > 0 here. */
+    double ds = n1 * cos_i + n2 * cos_t, dp = n2 * cos_i + n1 * cos_t;
+    double dn2 = (n1 - n2) * (n1 + n2);
+    double amp_s = dn2 / (ds * ds);
+    double amp_p = dn2 * (n1 * n1 - cos_i * cos_i * (n1 * n1 + n2 * n2)) / (n2 * n2 * dp * dp);
+    double four = 4.0 * n1 * n2 * cos_i * cos_t;
+    optics_fresnel f = {.cos_t = cos_t};
+    split_power(amp_s * amp_s, four / (ds * ds), &f.r_s, &f.t_s);
+    split_power(amp_p * amp_p, four / (dp * dp), &f.r_p, &f.t_p);
+    /* Real amplitudes: the s and p waves are in phase or in antiphase. */
+    f.retardance = (amp_s < 0.0) != (amp_p < 0.0) && amp_p != 0.0 ? optics_pi : 0.0;
+    return f;
+}
+
+double optics_fresnel_unpolarized(double cos_i, double n1, double n2)
+{
+    optics_fresnel f = optics_fresnel_dielectric(cos_i, n1, n2);
+    return 0.5 * (f.r_s + f.r_p);
+}
+
+/* Mueller matrix of the Jones matrix diag(a, b) with |a|² = ps, |b|² = pp and
+ * arg a − arg b = delta, in the Stokes convention above. */
+static optics_mueller mueller_diagonal(double ps, double pp, double delta)
+{
+    double g = sqrt(ps * pp), c = g * cos(delta), s = g * sin(delta);
+    double sum = 0.5 * (ps + pp), diff = 0.5 * (ps - pp);
+    return (optics_mueller){{
+        {sum, diff, 0.0, 0.0},
+        {diff, sum, 0.0, 0.0},
+        {0.0, 0.0, c, s},
+        {0.0, 0.0, -s, c},
+    }};
+}
+
+optics_mueller optics_mueller_reflect(const optics_fresnel *f)
+{
+    return mueller_diagonal(f->r_s, f->r_p, f->retardance);
+}
+
+/* Transmitted amplitudes t_s, t_p are real and positive: no retardance. The power factors
+ * are T = 1 − R, the flux the beam carries (its cross-section change is geometric). */
+optics_mueller optics_mueller_transmit(const optics_fresnel *f)
+{
+    return mueller_diagonal(f->t_s, f->t_p, 0.0);
+}
+
+optics_stokes optics_mueller_apply(const optics_mueller *m, optics_stokes s)
+{
+    optics_stokes out = {{0.0, 0.0, 0.0, 0.0}};
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            out.s[i] += m->m[i][j] * s.s[j];
+    return out;
+}
+
+/* Turning the frame's s axis by phi about d: linear polarisation at angle α in the old frame
+ * lies at α − phi in the new one; (S1, S2) turns by −2 phi, S0 and S3 stay. */
+optics_stokes optics_stokes_rotate(optics_stokes s, double phi)
+{
+    double c = cos(2.0 * phi), sn = sin(2.0 * phi);
+    return (optics_stokes){{s.s[0], c * s.s[1] + sn * s.s[2], -sn * s.s[1] + c * s.s[2], s.s[3]}};
+}
+
+optics_stokes optics_stokes_unpolarized(double flux)
+{
+    return (optics_stokes){{flux, 0.0, 0.0, 0.0}};
+}
