@@ -43,5 +43,9 @@ subdir('src/io')
 subdir('src/gpu')
 subdir('src/view')
 subdir('src/cli')
+caustics_exe = executable('caustics', cli_sources,
+  include_directories : src_inc,
+  c_args : cli_c_args,
+  dependencies : [common_dep, scene_dep, optics_dep, trace_dep, io_dep, gpu_dep, view_dep])
 subdir('tools')
 subdir('tests')

@@ -36,7 +36,7 @@ static void print_usage(FILE *out)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        print_usage(stderr);
+        fprintf(stderr, "caustics: no command given (try caustics --help)\n");
         return 2;
     }
     if (cli_is_help(argv[1])) {

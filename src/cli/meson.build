@@ -10,7 +10,4 @@ cli_sources = files(
   'cmd_view.c',
 )
 cli_c_args = ['-DCAUSTICS_SOURCE_DIR="' + meson.project_source_root() + '"']
-caustics_exe = executable('caustics', cli_sources,
-  include_directories : src_inc,
-  c_args : cli_c_args,
-  dependencies : [common_dep, scene_dep, optics_dep, trace_dep, io_dep, gpu_dep, view_dep])
+# The executable itself is declared at the top level so that it lands at build/caustics.

@@ -1,1 +1,5 @@
-# tests of cli
+# The built program on files and options (exit codes, one-line errors, JSON output).
+python3 = find_program('python3')
+test('cli_contract', python3,
+  args : [files('test_contract.py'), caustics_exe, test_data_dir],
+  suite : 'cli', timeout : 600)

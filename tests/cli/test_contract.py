@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""The program's promises on bad input, through the real executable.
+
+Every malformed file and every bad option value: exit code 2 (0 for a file that is valid),
+exactly one line on stderr, within 5 s. --help and --version: exit 0 on stdout.
+
+usage: test_contract.py CAUSTICS TESTDATA_DIR
+"""
+import os
+import subprocess
+import sys
+
+caustics, data = sys.argv[1], sys.argv[2]
+passed = failed = 0
+
+
+def check(cond, what):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL:", what, file=sys.stderr)
+
+
+def run(*args, timeout=5):
+    try:
+        p = subprocess.run([caustics, *args], capture_output=True, text=True, timeout=timeout,
+                           errors="replace")
+        return p.returncode, p.stdout, p.stderr
+    except subprocess.TimeoutExpired:
+        return None, "", "timeout"
+
+
+def expect_rejected(args, what):
+    rc, _, err = run(*args)
+    lines = err.strip("\n").split("\n") if err.strip() else []
+    check(rc == 2, f"{what}: exit {rc}, expected 2 ({err.strip()[:200]})")
+    check(len(lines) == 1, f"{what}: {len(lines)} lines on stderr, expected 1: {err[:300]}")
+
+
+# files: the validator corpus and the hand-made hostile files
+for root in ("gltf-invalid", "hostile"):
+    for dirpath, _, files in os.walk(os.path.join(data, root)):
+        for f in sorted(files):
+            if not f.endswith((".gltf", ".glb")):
+                continue
+            path = os.path.join(dirpath, f)
+            rc, _, err = run("info", path)
+            check(rc in (0, 2), f"{path}: exit {rc}")
+            if rc == 2:
+                check(len(err.strip().split("\n")) == 1, f"{path}: stderr is not one line: {err[:300]}")
+
+expect_rejected(["info", os.path.join(data, "does-not-exist.gltf")], "missing file")
+expect_rejected(["info", data], "a directory")
+
+# options
+valid = os.path.join(data, "hostile", "valid_cube.gltf")
+for args in (["--light-dir", "0,0,0"], ["--light-dir", "nan,1,0"], ["--light-dir", "1,2"],
+             ["--light-dir"], ["--plane", "0,0,0,1"], ["--plane", "y=abc"], ["--plane", "1,2,3"],
+             ["--material", "unobtainium"], ["--ior", "-1"], ["--ior", "inf"],
+             ["--dispersion", "-0.5"], ["--frobnicate"]):
+    expect_rejected(["info", valid, *args], " ".join(args))
+expect_rejected(["frobnicate"], "unknown command")
+expect_rejected([], "no command")
+
+rc, out, _ = run("--help")
+check(rc == 0 and "usage" in out, "--help")
+rc, out, _ = run("--version")
+check(rc == 0 and out.startswith("caustics "), "--version")
+for cmd in ("info", "trace", "render", "bench"):
+    rc, out, _ = run(cmd, "--help")
+    check(rc == 0 and "usage" in out, f"{cmd} --help")
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
