@@ -333,3 +333,11 @@ cx_status scene_set_plane(scene *s, vec3 normal, double dist, cx_diag *d)
     s->plane_source = SCENE_PLANE_OPTION;
     return CX_OK;
 }
+
+void scene_plane_basis(const scene_plane *plane, vec3 *u, vec3 *v)
+{
+    vec3 n = plane->normal;
+    vec3 a = fabs(n.x) > 0.9 ? vec3_make(0, 0, 1) : vec3_make(1, 0, 0);
+    *u = vec3_normalize(vec3_madd(a, n, -vec3_dot(a, n)));
+    *v = vec3_cross(*u, n);
+}

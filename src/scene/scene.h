@@ -133,6 +133,11 @@ cx_status scene_polyhedron_build(scene_polyhedron *p, const vec3 *positions, int
                                  const int *indices, int triangle_count, const char *what,
                                  cx_diag *d);
 void scene_polyhedron_free(scene_polyhedron *p);
+/* The plane's 2-D axes, shared by every image of the plane (render, references, viewer):
+ * u = the world x axis projected onto the plane (the z axis when the normal is nearly along x),
+ * v = u × normal. For the horizontal plane with normal +y: u = +x, v = +z, so image columns run
+ * along x and rows along z. Plane coordinates of a point p are (u·p, v·p). */
+void scene_plane_basis(const scene_plane *plane, vec3 *u, vec3 *v);
 /* Lowest point of the casters along `up` (a unit vector). */
 double scene_lowest_point(const scene *s, vec3 up);
 
