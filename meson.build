@@ -17,6 +17,11 @@ add_project_arguments(cc.get_supported_arguments([
     '-Wno-unused-parameter',
   ]), language : 'c')
 
+# Fuzzing builds instrument all the code for coverage; the targets add the libFuzzer main.
+if get_option('fuzz')
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : ['c', 'cpp'])
+endif
+
 m_dep = cc.find_library('m', required : true)
 threads_dep = dependency('threads')
 vulkan_dep = dependency('vulkan', version : '>= 1.3')

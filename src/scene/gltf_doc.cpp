@@ -584,12 +584,9 @@ template <typename T> T *copy_out(const std::vector<T> &v)
     return p;
 }
 
-void load(const char *path, gltf_doc *doc)
+void load_bytes(const std::vector<unsigned char> &bytes, const std::string &base, gltf_doc *doc)
 {
-    std::vector<unsigned char> bytes;
     std::string err, warn;
-    if (!read_file_limited(&bytes, &err, path))
-        throw LoadError{err};
     if (bytes.empty())
         fail("the file is empty");
     tinygltf::TinyGLTF gltf;
@@ -597,7 +594,6 @@ void load(const char *path, gltf_doc *doc)
     gltf.SetFsCallbacks(tinygltf::FsCallbacks{fs_exists, fs_expand, fs_read, fs_write, nullptr});
     tinygltf::Model model;
     bool ok;
-    std::string base = dir_of(path);
     if (is_glb(bytes)) {
         check_glb(bytes);
         ok = gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
@@ -651,27 +647,53 @@ void load(const char *path, gltf_doc *doc)
     }
 }
 
+void load_file(const char *path, gltf_doc *doc)
+{
+    std::vector<unsigned char> bytes;
+    std::string err;
+    if (!read_file_limited(&bytes, &err, path))
+        throw LoadError{err};
+    load_bytes(bytes, dir_of(path), doc);
+}
+
+// One error path for both entry points: every exception becomes a one-line diagnostic.
+template <typename F> cx_status guarded(const char *name, gltf_doc *doc, cx_diag *d, F &&body)
+{
+    *doc = gltf_doc{};
+    try {
+        body();
+        return CX_OK;
+    } catch (const LoadError &e) {
+        gltf_doc_free(doc);
+        return diag_fail(d, CX_INPUT, "%s: %s", name, e.message.c_str());
+    } catch (const std::bad_alloc &) {
+        gltf_doc_free(doc);
+        return diag_fail(d, CX_RUNTIME, "%s: out of memory while loading", name);
+    } catch (const std::exception &e) {
+        gltf_doc_free(doc);
+        return diag_fail(d, CX_INPUT, "%s: invalid glTF (%s)", name, e.what());
+    } catch (...) {
+        gltf_doc_free(doc);
+        return diag_fail(d, CX_INPUT, "%s: invalid glTF", name);
+    }
+}
+
 } // namespace
 
 extern "C" cx_status gltf_doc_load(const char *path, gltf_doc *doc, cx_diag *d)
 {
-    *doc = gltf_doc{};
-    try {
-        load(path, doc);
-        return CX_OK;
-    } catch (const LoadError &e) {
-        gltf_doc_free(doc);
-        return diag_fail(d, CX_INPUT, "%s: %s", path, e.message.c_str());
-    } catch (const std::bad_alloc &) {
-        gltf_doc_free(doc);
-        return diag_fail(d, CX_RUNTIME, "%s: out of memory while loading", path);
-    } catch (const std::exception &e) {
-        gltf_doc_free(doc);
-        return diag_fail(d, CX_INPUT, "%s: invalid glTF (%s)", path, e.what());
-    } catch (...) {
-        gltf_doc_free(doc);
-        return diag_fail(d, CX_INPUT, "%s: invalid glTF", path);
-    }
+    return guarded(path, doc, d, [&] { load_file(path, doc); });
+}
+
+extern "C" cx_status gltf_doc_load_memory(const void *bytes, size_t size, const char *name,
+                                          gltf_doc *doc, cx_diag *d)
+{
+    return guarded(name, doc, d, [&] {
+        if (size > kMaxFileBytes)
+            fail("larger than the 512 MiB limit");
+        const unsigned char *b = static_cast<const unsigned char *>(bytes);
+        load_bytes(std::vector<unsigned char>(b, b + size), ".", doc);
+    });
 }
 
 extern "C" void gltf_doc_free(gltf_doc *doc)

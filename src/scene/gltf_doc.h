@@ -7,6 +7,7 @@
 #define CAUSTICS_GLTF_DOC_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "common/diag.h"
@@ -62,6 +63,10 @@ typedef struct gltf_doc {
 } gltf_doc;
 
 cx_status gltf_doc_load(const char *path, gltf_doc *doc, cx_diag *d);
+/* The same from bytes in memory (external URIs resolve against the working directory); `name`
+ * stands for the file in messages. */
+cx_status gltf_doc_load_memory(const void *bytes, size_t size, const char *name, gltf_doc *doc,
+                               cx_diag *d);
 void gltf_doc_free(gltf_doc *doc);
 
 #ifdef __cplusplus

@@ -447,7 +447,9 @@ cx_status scene_polyhedron_build(scene_polyhedron *p, const vec3 *positions, int
     }
     p->bounds_min = lo;
     p->bounds_max = hi;
-    p->closed = b.closed && simple;
+    /* A closed surface must also enclose something: a flat double-sided sheet is not a solid. */
+    p->closed = b.closed && simple && p->face_count >= 4 &&
+                fabs(signed_volume(p)) > 1e-12 * size * size * size;
     if (p->closed)
         orient_outward(p);
     p->convex = p->closed && check_edges_convex(&b, face_of_group, p, CONVEX_REL * size) &&

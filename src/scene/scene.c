@@ -267,6 +267,8 @@ static void orient_plane(scene *s)
     }
 }
 
+static cx_status assemble(scene *out, gltf_doc *doc_in, cx_diag *d);
+
 cx_status scene_load(const char *path, const scene_load_desc *desc, scene *out, cx_diag *d)
 {
     (void)desc;
@@ -275,6 +277,25 @@ cx_status scene_load(const char *path, const scene_load_desc *desc, scene *out, 
     gltf_doc doc;
     if (gltf_doc_load(path, &doc, d) != CX_OK)
         return d->status;
+    return assemble(out, &doc, d);
+}
+
+cx_status scene_load_memory(const void *bytes, size_t size, const char *name,
+                            const scene_load_desc *desc, scene *out, cx_diag *d)
+{
+    (void)desc;
+    *out = (scene){0};
+    snprintf(out->path, sizeof out->path, "%s", name);
+    gltf_doc doc;
+    if (gltf_doc_load_memory(bytes, size, name, &doc, d) != CX_OK)
+        return d->status;
+    return assemble(out, &doc, d);
+}
+
+/* Takes the document apart into the scene; frees the document. */
+static cx_status assemble(scene *out, gltf_doc *doc_in, cx_diag *d)
+{
+    gltf_doc doc = *doc_in;
     out->casters = calloc((size_t)(doc.primitive_count + 1), sizeof *out->casters);
     cx_status st = out->casters ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
     if (st == CX_OK)

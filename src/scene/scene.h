@@ -115,6 +115,10 @@ typedef struct scene_load_desc {
 } scene_load_desc;
 
 cx_status scene_load(const char *path, const scene_load_desc *desc, scene *out, cx_diag *d);
+/* The same from bytes in memory (a .gltf's external URIs resolve against the working
+ * directory); `name` stands for the file in messages. */
+cx_status scene_load_memory(const void *bytes, size_t size, const char *name,
+                            const scene_load_desc *desc, scene *out, cx_diag *d);
 void scene_free(scene *s);
 
 /* The default sun: D65, 1 lux, travelling down at 30° from the vertical (towards +x). */

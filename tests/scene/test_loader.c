@@ -69,7 +69,7 @@ static void test_hostile(const char *data)
 {
     static const char *rejected[] = {
         "nan_vertex", "open_mesh", "bad_index", "huge_count", "node_cycle", "required_extension",
-        "ior_below_one", "non_affine_matrix", "zero_scale", "deep_hierarchy", "not_json", "empty",
+        "ior_below_one", "non_affine_matrix", "zero_scale", "deep_hierarchy", "not_json", "empty", "flat_sheet",
     };
     char path[1024];
     scene s;

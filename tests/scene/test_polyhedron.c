@@ -147,8 +147,21 @@ static void test_bad(void)
     CHECK(scene_polyhedron_build(&p, pos, 24, idx, t, "point", &d) == CX_INPUT);
 }
 
+/* Two triangles back to back: every edge shared twice, but nothing enclosed. */
+static void test_flat_sheet(void)
+{
+    vec3 pos[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    int idx[6] = {0, 1, 2, 0, 2, 1};
+    scene_polyhedron p;
+    cx_diag d = {0};
+    CHECK(scene_polyhedron_build(&p, pos, 3, idx, 2, "sheet", &d) == CX_OK);
+    CHECK(!p.closed);
+    scene_polyhedron_free(&p);
+}
+
 int main(void)
 {
+    test_flat_sheet();
     test_cube();
     test_jitter();
     test_open();
