@@ -8,3 +8,8 @@ test('scene_loader',
     include_directories : test_inc, dependencies : scene_dep),
   args : [test_data_dir, models_dir],
   suite : 'unit', timeout : 300)
+test('scene_models',
+  executable('test_scene_models', 'test_models.c',
+    include_directories : test_inc, dependencies : [scene_dep, optics_dep]),
+  args : [models_dir],
+  suite : 'unit')

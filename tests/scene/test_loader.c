@@ -168,5 +168,7 @@ int main(int argc, char **argv)
     char path[1024];
     snprintf(path, sizeof path, "%s/gltf-samples/Box/glTF-Binary/Box.glb", argv[1]);
     test_truncation(path);
+    snprintf(path, sizeof path, "%s/brilliant.glb", argv[2]);
+    test_truncation(path);
     return check_finish();
 }
