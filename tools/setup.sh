@@ -6,8 +6,9 @@
 #   tools/setup.sh deps     only install what is missing
 #
 # Idempotent: packages already installed are not touched, and `apt-get update` runs only when
-# something is missing. Builds go to build/ (the program is build/caustics) and, for the unit
-# tests under AddressSanitizer and UndefinedBehaviorSanitizer, build-sanitize/.
+# something is missing. Builds go to build/ (the program is build/caustics), build-sanitize/
+# (the unit tests under AddressSanitizer and UndefinedBehaviorSanitizer) and build-fuzz/ (the
+# libFuzzer targets, clang, run for a fixed time).
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -18,8 +19,8 @@ packages=(
     libvulkan-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
     # run: the lavapipe CPU Vulkan device and the validation layer
     mesa-vulkan-drivers vulkan-validationlayers libvulkan1
-    # test
-    python3 xvfb xauth
+    # test: the libFuzzer runtime comes with clang's compiler-rt
+    python3 xvfb xauth clang libclang-rt-14-dev
 )
 
 install_missing() {
@@ -75,7 +76,12 @@ run_tests() {
     meson compile -C build-sanitize
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         meson test -C build-sanitize --suite unit --print-errorlogs --num-processes 2 || rc=1
-    summary build/meson-logs/testlog.json build-sanitize/meson-logs/testlog.json
+    CC=clang CXX=clang++ configure build-fuzz -Dfuzz=true -Db_sanitize=address,undefined \
+        -Db_lundef=false -Dviewer=disabled
+    meson compile -C build-fuzz tests/fuzz/fuzz_gltf
+    meson test -C build-fuzz --no-rebuild --suite fuzz --print-errorlogs || rc=1
+    summary build/meson-logs/testlog.json build-sanitize/meson-logs/testlog.json \
+        build-fuzz/meson-logs/testlog.json
     return $rc
 }
 
