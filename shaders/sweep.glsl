@@ -1,0 +1,191 @@
+// The analytic spectral sweep integral (DESIGN §6), GLSL 4.50, float: an include file.
+// Its C twin is src/gpu/sweep.c (double), line-for-line parallel: same helpers, same names,
+// same order; read src/gpu/sweep.h for the full contract of every function.
+//
+// Before including, define how to load vertex i (a uint, 0 <= i < n) of P_a and P_b as vec2,
+// typically from a storage buffer, with the sweep's own offset folded in:
+//
+//     #define SWEEP_VERTEX_A(i) verts[sweep_first + (i)]
+//     #define SWEEP_VERTEX_B(i) verts[sweep_first + n + (i)]
+//     #include "sweep.glsl"
+//
+// Then, per fragment: vec2 it = sweep_coverage(x, n);   // (i0, i1) = (∫_T (1 − t), ∫_T t)
+//     colour += c_a * omega.x * it.x + c_b * omega.y * it.y;
+// and in the compute pass: vec3 coef = sweep_area_quadratic(n);
+//     vec2 omega = sweep_weights_scaled(phi_a, phi_b, coef, sweep_extent(n));
+// where a singular side comes back as ω = 0 with phi != 0 (see sweep.h for the fallback).
+//
+// Plane coordinates should be relative to an origin near the sweep: float keeps ~7 digits of
+// |x|, and the edge functions use x − V_i directly.
+#ifndef SWEEP_GLSL
+#define SWEEP_GLSL
+
+#if !defined(SWEEP_VERTEX_A) || !defined(SWEEP_VERTEX_B)
+#error "define SWEEP_VERTEX_A(i) and SWEEP_VERTEX_B(i) (vec2 loads) before including sweep.glsl"
+#endif
+
+// Must equal SWEEP_MAX_VERTICES in src/gpu/sweep.h (a test checks).
+#define SWEEP_MAX_VERTICES 64
+// Float tolerances (the double twin uses 1e-12 for both): a coordinate carries ~1.2e-7
+// relative error, so coincidence is judged at ~8 ulp and area at ~1e2 ulp · n.
+#define SWEEP_COINCIDENT_REL 1e-6
+#define SWEEP_SINGULAR_REL 1e-5
+
+float sweep_cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+
+// A(t) = coef.x + coef.y t + coef.z t², signed shoelace area of P(t), about the moving V_0(t).
+vec3 sweep_area_quadratic(uint n)
+{
+    vec3 coef = vec3(0.0);
+    if (n < 1u || n > uint(SWEEP_MAX_VERTICES)) return coef;
+    vec2 a0 = SWEEP_VERTEX_A(0u), b0 = SWEEP_VERTEX_B(0u);
+    for (uint i = 0u; i < n; i++) {
+        uint j = i + 1u < n ? i + 1u : 0u;
+        vec2 pi = SWEEP_VERTEX_A(i) - a0, pj = SWEEP_VERTEX_A(j) - a0;
+        vec2 gi = (SWEEP_VERTEX_B(i) - b0) - pi, gj = (SWEEP_VERTEX_B(j) - b0) - pj;
+        coef.x += sweep_cross2(pi, pj);
+        coef.y += sweep_cross2(pi, gj) + sweep_cross2(gi, pj);
+        coef.z += sweep_cross2(gi, gj);
+    }
+    return 0.5 * coef;
+}
+
+// Largest |V_i − V_0|∞ over P_a and P_b: the polygons' size (not the sweep's travel).
+float sweep_extent(uint n)
+{
+    float e = 0.0;
+    if (n < 1u || n > uint(SWEEP_MAX_VERTICES)) return 0.0;
+    vec2 a0 = SWEEP_VERTEX_A(0u), b0 = SWEEP_VERTEX_B(0u);
+    for (uint i = 1u; i < n; i++) {
+        vec2 da = abs(SWEEP_VERTEX_A(i) - a0), db = abs(SWEEP_VERTEX_B(i) - b0);
+        e = max(e, max(da.x, da.y));
+        e = max(e, max(db.x, db.y));
+    }
+    return e;
+}
+
+// Smallest root of c.x + c.y t + c.z t² in (after, 1), else 1. Stable q form; a root is
+// formed only when its magnitude is < 1, so no division by zero or overflow.
+float sweep_next_root(vec3 c, float after)
+{
+    float disc = c.y * c.y - 4.0 * c.z * c.x;
+    float next = 1.0;
+    if (disc < 0.0) return next;
+    float sgn = c.y >= 0.0 ? 1.0 : -1.0;
+    float q = -0.5 * (c.y + sgn * sqrt(disc));
+    if (abs(q) < abs(c.z)) {
+        float r = q / c.z;
+        if (r > after && r < next) next = r;
+    }
+    if (abs(c.x) < abs(q)) {
+        float r = c.x / q;
+        if (r > after && r < next) next = r;
+    }
+    return next;
+}
+
+// Edge i's function at x: (c0, c1, c2) of c0 + c1 t + c2 t², scaled to max |c| = 1, and w = 1;
+// w = 0 for a degenerate edge, which must be skipped (the C twin returns w, fills c[3]).
+vec4 sweep_edge_poly(vec2 x, uint n, uint i, float tol)
+{
+    uint j = i + 1u < n ? i + 1u : 0u;
+    vec2 ai = SWEEP_VERTEX_A(i), bi = SWEEP_VERTEX_B(i);
+    vec2 ea = SWEEP_VERTEX_A(j) - ai, eb = SWEEP_VERTEX_B(j) - bi;
+    vec2 ma = abs(ea), mb = abs(eb);
+    if (max(max(ma.x, ma.y), max(mb.x, mb.y)) <= tol) return vec4(0.0);
+    vec2 ed = eb - ea;
+    vec2 d = bi - ai;
+    vec2 wa = x - ai;
+    vec3 c;
+    c.x = sweep_cross2(ea, wa);
+    c.y = sweep_cross2(ed, wa) - sweep_cross2(ea, d);
+    c.z = -sweep_cross2(ed, d);
+    float s = max(abs(c.x), max(abs(c.y), abs(c.z)));
+    if (s > 0.0) {
+        c *= 1.0 / s;
+    }
+    return vec4(c, 1.0);
+}
+
+// (i0, i1) = (∫_T (1 − t) dt, ∫_T t dt), T = { t in [0, 1] : x in P(t) }.
+vec2 sweep_coverage(vec2 x, uint n)
+{
+    vec2 s = vec2(0.0);
+    if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return s;
+    float tol = SWEEP_COINCIDENT_REL * sweep_extent(n);
+    if (!(tol < 3.0e38)) return s;
+    // Piece by piece: each pass tests [t0, t1] at its midpoint and finds the next breakpoint.
+    float t0 = 0.0, t1 = 0.0;
+    for (uint pass = 0u; pass < 2u * n + 2u; pass++) {
+        float mid = 0.5 * (t0 + t1), next = 1.0;
+        bool pos = false, neg = false;
+        for (uint i = 0u; i < n; i++) {
+            vec4 p = sweep_edge_poly(x, n, i, tol);
+            if (p.w == 0.0) continue;
+            vec3 c = vec3(p.x, p.y, p.z);
+            float e = (c.z * mid + c.y) * mid + c.x;
+            pos = pos || e > 0.0;
+            neg = neg || e < 0.0;
+            next = min(next, sweep_next_root(c, t1));
+        }
+        if (pos != neg && t1 > t0) {
+            float len = t1 - t0, m1 = len * mid;
+            s.x += len - m1;
+            s.y += m1;
+        }
+        if (t1 >= 1.0) break;
+        t0 = t1;
+        t1 = next;
+    }
+    return s;
+}
+
+// (∫_u^v (1 − t) A dt, ∫_u^v t A dt).
+vec2 sweep_moments(vec3 coef, float u, float v)
+{
+    float fa_v = v * (coef.x + v * (coef.y / 2.0 + v * coef.z / 3.0));
+    float fa_u = u * (coef.x + u * (coef.y / 2.0 + u * coef.z / 3.0));
+    float ft_v = v * v * (coef.x / 2.0 + v * (coef.y / 3.0 + v * coef.z / 4.0));
+    float ft_u = u * u * (coef.x / 2.0 + u * (coef.y / 3.0 + u * coef.z / 4.0));
+    vec2 m;
+    m.y = ft_v - ft_u;
+    m.x = (fa_v - fa_u) - m.y;
+    return m;
+}
+
+// (∫_0^1 (1 − t)|A| dt, ∫_0^1 t |A| dt), split at the roots of A in (0, 1).
+vec2 sweep_abs_moments(vec3 coef)
+{
+    float s = max(abs(coef.x), max(abs(coef.y), abs(coef.z)));
+    vec3 c = coef;
+    if (s > 0.0) c *= 1.0 / s;
+    vec2 m = vec2(0.0);
+    float u = 0.0;
+    for (int piece = 0; piece < 3; piece++) {
+        float v = sweep_next_root(c, u), mid = 0.5 * (u + v);
+        float sgn = (c.z * mid + c.y) * mid + c.x < 0.0 ? -1.0 : 1.0;
+        m += sgn * sweep_moments(coef, u, v);
+        if (v >= 1.0) break;
+        u = v;
+    }
+    return m;
+}
+
+// (ω_a, ω_b) with ω_a ∫ (1 − t)|A| = Φ_a / 2 and ω_b ∫ t |A| = Φ_b / 2; a side whose weighted
+// area is <= SWEEP_SINGULAR_REL · extent² (or not finite) is singular and gets ω = 0.
+vec2 sweep_weights_scaled(float phi_a, float phi_b, vec3 coef, float extent)
+{
+    vec2 m = sweep_abs_moments(coef);
+    float floor_area = SWEEP_SINGULAR_REL * extent * extent;
+    vec2 omega = vec2(0.0);
+    if (phi_a != 0.0 && m.x > floor_area && m.x < 3.0e38) omega.x = 0.5 * phi_a / m.x;
+    if (phi_b != 0.0 && m.y > floor_area && m.y < 3.0e38) omega.y = 0.5 * phi_b / m.y;
+    return omega;
+}
+
+vec2 sweep_weights(float phi_a, float phi_b, vec3 coef)
+{
+    return sweep_weights_scaled(phi_a, phi_b, coef, 0.0);
+}
+
+#endif

@@ -1,0 +1,275 @@
+/* The sweep integral in double precision: the C twin of shaders/sweep.glsl. Keep the two
+ * line-for-line parallel (same helpers, same order); the GLSL differs only in types, in the
+ * vertex loads (SWEEP_VERTEX_A/B) and in its float tolerances. */
+#include "gpu/sweep.h"
+
+#include <math.h>
+
+static double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
+/* GLSL's max/min; unlike fmax/fmin a NaN operand on the right comes through, and they inline. */
+static double max2(double a, double b) { return a > b ? a : b; }
+static double min2(double a, double b) { return a < b ? a : b; }
+static double absmax2(double x, double y) { return max2(fabs(x), fabs(y)); }
+
+void sweep_area_quadratic(const double (*pa)[2], const double (*pb)[2], int n, double coef[3])
+{
+    /* A(t) is translation invariant, so take the moving vertex V_0(t) as origin: vertex i is
+     * p_i + t g_i with p_i = a_i − a_0 and g_i = (b_i − b_0) − p_i. Shoelace of a linear blend:
+     * cross(p_i + t g_i, p_j + t g_j) = cross(p_i, p_j) + t (cross(p_i, g_j) + cross(g_i, p_j))
+     * + t² cross(g_i, g_j). Small numbers only, so float on the GPU keeps its digits. */
+    coef[0] = coef[1] = coef[2] = 0.0;
+    if (n < 1 || n > SWEEP_MAX_VERTICES) return;
+    for (int i = 0; i < n; i++) {
+        int j = i + 1 < n ? i + 1 : 0;
+        double pix = pa[i][0] - pa[0][0], piy = pa[i][1] - pa[0][1];
+        double pjx = pa[j][0] - pa[0][0], pjy = pa[j][1] - pa[0][1];
+        double gix = (pb[i][0] - pb[0][0]) - pix, giy = (pb[i][1] - pb[0][1]) - piy;
+        double gjx = (pb[j][0] - pb[0][0]) - pjx, gjy = (pb[j][1] - pb[0][1]) - pjy;
+        coef[0] += cross2(pix, piy, pjx, pjy);
+        coef[1] += cross2(pix, piy, gjx, gjy) + cross2(gix, giy, pjx, pjy);
+        coef[2] += cross2(gix, giy, gjx, gjy);
+    }
+    coef[0] *= 0.5;
+    coef[1] *= 0.5;
+    coef[2] *= 0.5;
+}
+
+double sweep_extent(const double (*pa)[2], const double (*pb)[2], int n)
+{
+    double e = 0.0;
+    if (n < 1 || n > SWEEP_MAX_VERTICES) return 0.0;
+    for (int i = 1; i < n; i++) {
+        e = max2(e, absmax2(pa[i][0] - pa[0][0], pa[i][1] - pa[0][1]));
+        e = max2(e, absmax2(pb[i][0] - pb[0][0], pb[i][1] - pb[0][1]));
+    }
+    return e;
+}
+
+/* The smallest root of c0 + c1 t + c2 t² in (after, 1), or 1 if there is none; after >= 0.
+ * Stable form (Numerical Recipes §5.6): q = −(c1 + sign(c1) √disc) / 2, roots q / c2 and
+ * c0 / q. A root is formed only when its magnitude is below 1 (|q| < |c2|, |c0| < |q|), so
+ * there is never a division by zero or an overflow, and the linear (c2 = 0) and constant
+ * cases fall out of the same two lines: a tiny c2 just sends q / c2 out of range. */
+static double sweep_next_root(const double c[3], double after)
+{
+    double disc = c[1] * c[1] - 4.0 * c[2] * c[0];
+    double next = 1.0;
+    if (disc < 0.0) return next;
+    double sgn = c[1] >= 0.0 ? 1.0 : -1.0;
+    double q = -0.5 * (c[1] + sgn * sqrt(disc));
+    if (fabs(q) < fabs(c[2])) {
+        double r = q / c[2];
+        if (r > after && r < next) next = r;
+    }
+    if (fabs(c[0]) < fabs(q)) {
+        double r = c[0] / q;
+        if (r > after && r < next) next = r;
+    }
+    return next;
+}
+
+/* Edge function of edge i at x as c0 + c1 t + c2 t², scaled so max |c_k| = 1 (only its sign
+ * and roots matter; the scaling keeps float from under- or overflowing). With E(t) = ea + t ed
+ * (the edge vector) and W(t) = wa − t d (x − V_i(t)): cross(E, W) = cross(ea, wa)
+ * + t (cross(ed, wa) − cross(ea, d)) − t² cross(ed, d). Returns 0 for a degenerate edge
+ * (its endpoints coincide in both P_a and P_b), which must be skipped. (The GLSL returns
+ * vec4(c, 1) or vec4(0): no out parameter, so the file also compiles as C++ for tests.) */
+static int sweep_edge_poly(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                           int i, double tol, double c[3])
+{
+    int j = i + 1 < n ? i + 1 : 0;
+    double eax = pa[j][0] - pa[i][0], eay = pa[j][1] - pa[i][1];
+    double ebx = pb[j][0] - pb[i][0], eby = pb[j][1] - pb[i][1];
+    if (max2(absmax2(eax, eay), absmax2(ebx, eby)) <= tol) return 0;
+    double edx = ebx - eax, edy = eby - eay;
+    double dx = pb[i][0] - pa[i][0], dy = pb[i][1] - pa[i][1];
+    double wax = x[0] - pa[i][0], way = x[1] - pa[i][1];
+    c[0] = cross2(eax, eay, wax, way);
+    c[1] = cross2(edx, edy, wax, way) - cross2(eax, eay, dx, dy);
+    c[2] = -cross2(edx, edy, dx, dy);
+    double s = max2(fabs(c[0]), absmax2(c[1], c[2]));
+    if (s > 0.0) {
+        double inv = 1.0 / s;
+        c[0] *= inv;
+        c[1] *= inv;
+        c[2] *= inv;
+    }
+    return 1;
+}
+
+void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                    double *i0, double *i1)
+{
+    double s0 = 0.0, s1 = 0.0;
+    *i0 = *i1 = 0.0;
+    if (n < 3 || n > SWEEP_MAX_VERTICES) return;
+    double tol = SWEEP_COINCIDENT_REL * sweep_extent(pa, pb, n);
+    if (!isfinite(tol)) return;
+    /* Walk [0, 1] piece by piece: one pass over the edges tests the piece [t0, t1] at its
+     * midpoint and finds the next breakpoint after t1 (the smallest edge root beyond it).
+     * Breakpoints strictly increase, and there are at most 2n, so 2n + 2 passes suffice. */
+    double t0 = 0.0, t1 = 0.0;
+    for (int pass = 0; pass < 2 * n + 2; pass++) {
+        double mid = 0.5 * (t0 + t1), next = 1.0;
+        int pos = 0, neg = 0;
+        for (int i = 0; i < n; i++) {
+            double c[3];
+            if (!sweep_edge_poly(x, pa, pb, n, i, tol, c)) continue;
+            double e = (c[2] * mid + c[1]) * mid + c[0];
+            pos |= e > 0.0;
+            neg |= e < 0.0;
+            next = min2(next, sweep_next_root(c, t1));
+        }
+        if (pos != neg && t1 > t0) {
+            /* ∫_t0^t1 t dt = (t1 − t0)(t0 + t1)/2, and ∫ (1 − t) dt is the rest of the length. */
+            double len = t1 - t0, m1 = len * mid;
+            s0 += len - m1;
+            s1 += m1;
+        }
+        if (t1 >= 1.0) break;
+        t0 = t1;
+        t1 = next;
+    }
+    *i0 = s0;
+    *i1 = s1;
+}
+
+/* ∫_u^v (1 − t) A(t) dt and ∫_u^v t A(t) dt, from the antiderivatives of A and t A. */
+static void sweep_moments(const double coef[3], double u, double v, double m[2])
+{
+    double fa_v = v * (coef[0] + v * (coef[1] / 2.0 + v * coef[2] / 3.0));
+    double fa_u = u * (coef[0] + u * (coef[1] / 2.0 + u * coef[2] / 3.0));
+    double ft_v = v * v * (coef[0] / 2.0 + v * (coef[1] / 3.0 + v * coef[2] / 4.0));
+    double ft_u = u * u * (coef[0] / 2.0 + u * (coef[1] / 3.0 + u * coef[2] / 4.0));
+    m[1] = ft_v - ft_u;
+    m[0] = (fa_v - fa_u) - m[1];
+}
+
+/* ∫_0^1 (1 − t)|A(t)| dt and ∫_0^1 t |A(t)| dt: A is split at its roots in (0, 1) (at most two,
+ * found with the same stable root as the edges) and each piece taken with its sign. */
+static void sweep_abs_moments(const double coef[3], double m[2])
+{
+    double s = max2(fabs(coef[0]), absmax2(coef[1], coef[2]));
+    double c[3] = {coef[0], coef[1], coef[2]};
+    if (s > 0.0) c[0] /= s, c[1] /= s, c[2] /= s;
+    m[0] = m[1] = 0.0;
+    double u = 0.0;
+    for (int piece = 0; piece < 3; piece++) {
+        double v = sweep_next_root(c, u), mid = 0.5 * (u + v), p[2];
+        double sgn = (c[2] * mid + c[1]) * mid + c[0] < 0.0 ? -1.0 : 1.0;
+        sweep_moments(coef, u, v, p);
+        m[0] += sgn * p[0];
+        m[1] += sgn * p[1];
+        if (v >= 1.0) break;
+        u = v;
+    }
+}
+
+int sweep_weights_scaled(double phi_a, double phi_b, const double coef[3], double extent,
+                         double *omega_a, double *omega_b)
+{
+    double m[2], floor_area = SWEEP_SINGULAR_REL * extent * extent;
+    int singular = 0;
+    sweep_abs_moments(coef, m);
+    *omega_a = *omega_b = 0.0;
+    if (phi_a != 0.0) {
+        if (isfinite(m[0]) && m[0] > floor_area) *omega_a = 0.5 * phi_a / m[0];
+        else singular |= SWEEP_SINGULAR_A;
+    }
+    if (phi_b != 0.0) {
+        if (isfinite(m[1]) && m[1] > floor_area) *omega_b = 0.5 * phi_b / m[1];
+        else singular |= SWEEP_SINGULAR_B;
+    }
+    return singular;
+}
+
+int sweep_weights(double phi_a, double phi_b, const double coef[3], double *omega_a,
+                  double *omega_b)
+{
+    return sweep_weights_scaled(phi_a, phi_b, coef, 0.0, omega_a, omega_b);
+}
+
+int sweep_point_in_polygon(const double x[2], const double (*p)[2], int n)
+{
+    /* Crossing number: count edges that straddle the horizontal line through x (half-open in
+     * y, so a vertex on the line counts once) and cross it to the right of x. */
+    int inside = 0;
+    for (int i = 0, j = n - 1; i < n; j = i++) {
+        if ((p[i][1] > x[1]) == (p[j][1] > x[1])) continue;
+        double xc = p[j][0] + (x[1] - p[j][1]) * (p[i][0] - p[j][0]) / (p[i][1] - p[j][1]);
+        if (x[0] < xc) inside = !inside;
+    }
+    return inside;
+}
+
+double sweep_polygon_area(const double (*p)[2], int n)
+{
+    double a = 0.0;
+    for (int i = 0; i < n; i++) {
+        int j = i + 1 < n ? i + 1 : 0;
+        a += cross2(p[i][0] - p[0][0], p[i][1] - p[0][1], p[j][0] - p[0][0], p[j][1] - p[0][1]);
+    }
+    return 0.5 * a;
+}
+
+void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                          long steps, double *i0, double *i1)
+{
+    double p[SWEEP_MAX_VERTICES][2], s0 = 0.0, s1 = 0.0;
+    *i0 = *i1 = 0.0;
+    if (n < 1 || n > SWEEP_MAX_VERTICES || steps < 1) return;
+    for (long k = 0; k < steps; k++) {
+        double t = (k + 0.5) / (double)steps;
+        for (int i = 0; i < n; i++) {
+            p[i][0] = (1.0 - t) * pa[i][0] + t * pb[i][0];
+            p[i][1] = (1.0 - t) * pa[i][1] + t * pb[i][1];
+        }
+        if (!sweep_point_in_polygon(x, (const double (*)[2])p, n)) continue;
+        s0 += 1.0 - t;
+        s1 += t;
+    }
+    *i0 = s0 / (double)steps;
+    *i1 = s1 / (double)steps;
+}
+
+/* Lexicographic order (x, then y) for the monotone chain. */
+static int sweep_point_less(const double *a, const double *b)
+{
+    return a[0] < b[0] || (a[0] == b[0] && a[1] < b[1]);
+}
+
+/* Pops while the last two stack points and q do not turn left (drops collinear points). */
+static int sweep_chain_push(double (*h)[2], int k, int floor_k, const double *q)
+{
+    while (k >= floor_k + 2 &&
+           cross2(h[k - 1][0] - h[k - 2][0], h[k - 1][1] - h[k - 2][1], q[0] - h[k - 2][0],
+                  q[1] - h[k - 2][1]) <= 0.0)
+        k--;
+    h[k][0] = q[0];
+    h[k][1] = q[1];
+    return k + 1;
+}
+
+int sweep_hull(const double (*pa)[2], const double (*pb)[2], int n, double (*out)[2])
+{
+    double s[2 * SWEEP_MAX_VERTICES][2], h[4 * SWEEP_MAX_VERTICES + 1][2];
+    if (n < 1 || n > SWEEP_MAX_VERTICES) return 0;
+    int m = 2 * n, k = 0;
+    for (int i = 0; i < m; i++) { /* insertion sort: small, bounded, no library call */
+        const double *q = i < n ? pa[i] : pb[i - n];
+        int j = i;
+        for (; j > 0 && sweep_point_less(q, s[j - 1]); j--) {
+            s[j][0] = s[j - 1][0];
+            s[j][1] = s[j - 1][1];
+        }
+        s[j][0] = q[0];
+        s[j][1] = q[1];
+    }
+    for (int i = 0; i < m; i++) k = sweep_chain_push(h, k, 0, s[i]); /* lower chain */
+    int lower = k - 1;
+    for (int i = m - 2; i >= 0; i--) k = sweep_chain_push(h, k, lower, s[i]); /* upper chain */
+    if (k > 1) k--; /* the last point repeats the first */
+    if (k == 2 && h[0][0] == h[1][0] && h[0][1] == h[1][1]) k = 1;
+    for (int i = 0; i < k; i++) out[i][0] = h[i][0], out[i][1] = h[i][1];
+    return k;
+}

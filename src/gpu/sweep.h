@@ -1,0 +1,120 @@
+/* The analytic spectral sweep integral (DESIGN §6, paper §5 and §6.1), in double precision.
+ *
+ * This is the C twin of shaders/sweep.glsl: the same functions, the same names, the same
+ * structure, so the shader's maths can be tested on the CPU. No Vulkan here.
+ *
+ * A sweep joins two polygons P_a and P_b in the plane's 2-D coordinates that have the same
+ * vertex count n and matched vertices (degenerate, repeated vertices allowed). The vertices
+ * move linearly, V_i(t) = (1 − t) V_i^a + t V_i^b for t in [0, 1]; P(t) is the polygon of
+ * those vertices and must be convex for every t (either orientation: CCW, CW, or flipping
+ * through a segment at a line focus — the integrals below use |area|). For a plane point x,
+ * T(x) = { t in [0, 1] : x in P(t) }, and the sweep deposits
+ *
+ *     C(x) = c_a ω_a i0(x) + c_b ω_b i1(x),   i0 = ∫_T (1 − t) dt,   i1 = ∫_T t dt.
+ *
+ *     double coef[3], wa, wb, i0, i1;
+ *     sweep_area_quadratic(pa, pb, n, coef);               // A(t) = coef[0] + coef[1] t + coef[2] t²
+ *     int singular = sweep_weights_scaled(phi_a, phi_b, coef, sweep_extent(pa, pb, n), &wa, &wb);
+ *     sweep_coverage(x, pa, pb, n, &i0, &i1);              // per pixel, on the GPU
+ *     deposit = c_a * wa * i0 + c_b * wb * i1;             // ∫∫ over the plane = Φ_a/2 + Φ_b/2
+ *
+ * Precision: sweep_coverage uses only differences of its inputs (x − V_i, V_{i+1} − V_i),
+ * and sweep_area_quadratic works relative to the moving vertex V_0(t), so results do not
+ * depend on where the sweep lies. The inputs themselves should still be given in a frame
+ * whose origin is near the sweep (the GPU stores float coordinates: a plane point 1e4 m from
+ * the origin has only ~1 mm of float resolution left).
+ *
+ * Polygons are `const double (*)[2]`; C needs an explicit cast from `double (*)[2]`. */
+#ifndef CAUSTICS_SWEEP_H
+#define CAUSTICS_SWEEP_H
+
+/* Largest vertex count a sweep polygon may have; the GLSL twin bounds its loops with it.
+ * Functions given n outside [1, SWEEP_MAX_VERTICES] (or [3, …] where stated) return zeros. Must equal SWEEP_MAX_VERTICES in shaders/sweep.glsl (a test checks). */
+#define SWEEP_MAX_VERTICES 64
+
+/* Two consecutive vertices no farther apart (∞-norm) than SWEEP_COINCIDENT_REL · sweep_extent() in both P_a and
+ * P_b form a degenerate edge: its edge function is rounding noise and must not exclude points,
+ * so sweep_coverage skips it. ~1e4 machine epsilons (double here; the float twin uses 1e-6). */
+#define SWEEP_COINCIDENT_REL 1e-12
+
+/* A side whose weighted area ∫ (1 − t)|A(t)| dt (or ∫ t |A(t)| dt) is at most
+ * SWEEP_SINGULAR_REL · extent² is singular (see sweep_weights_scaled). The float twin uses
+ * 1e-5, since float area coefficients carry errors of ~1e-7 · n · extent². */
+#define SWEEP_SINGULAR_REL 1e-12
+
+/* Bits returned by sweep_weights / sweep_weights_scaled. */
+#define SWEEP_SINGULAR_A 1
+#define SWEEP_SINGULAR_B 2
+
+/* Coefficients of the signed (shoelace, CCW positive) area of P(t):
+ * A(t) = coef[0] + coef[1] t + coef[2] t², exact for every t. coef[0] = area(P_a),
+ * coef[0] + coef[1] + coef[2] = area(P_b). n < 1 or n > SWEEP_MAX_VERTICES gives zeros. */
+void sweep_area_quadratic(const double (*pa)[2], const double (*pb)[2], int n, double coef[3]);
+
+/* The size of the sweep's polygons (not of its travel): the largest |V_i − V_0|∞ over all
+ * vertices of P_a and of P_b. The length scale for the singular and coincidence tests. */
+double sweep_extent(const double (*pa)[2], const double (*pb)[2], int n);
+
+/* Energy-exact weights: ω_a ∫_0^1 (1 − t)|A(t)| dt = Φ_a / 2 and ω_b ∫_0^1 t |A(t)| dt = Φ_b / 2,
+ * with A(t) from coef. (|A|, split at the roots of A in (0, 1), because sweep_coverage counts
+ * P(t) of either orientation; for a consistently CCW sweep this is the signed area.) Then
+ * ∫∫ (ω_a i0 + ω_b i1) dx = Φ_a/2 + Φ_b/2 exactly.
+ *
+ * Singular case: a side whose weighted area is not finite or is <= SWEEP_SINGULAR_REL · extent²
+ * (every P(t) is a point or a segment, or nearly) gets ω = 0 and its bit (SWEEP_SINGULAR_A,
+ * SWEEP_SINGULAR_B) in the return value. A side with Φ = 0 (a virtual black end) gets ω = 0
+ * and never a bit. For a flagged side the caller owns its flux Φ/2, must deposit it so that
+ * energy is kept, and counts it as singular flux in the stats:
+ *   - if H = sweep_hull(P_a ∪ P_b) has |sweep_polygon_area(H)| > SWEEP_SINGULAR_REL · D², D the
+ *     larger side of H's bounding box, deposit Φ/2 flat over H, irradiance (Φ/2) / area(H)
+ *     (e.g. a segment swept sideways: each P(t) has no area, the sweep has);
+ *   - otherwise (all 2n points nearly collinear or coincident) add Φ/2 to the one pixel
+ *     holding the mean of the 2n vertices, as irradiance (Φ/2) / (that pixel's area).
+ * On a consistently oriented sweep the two sides are singular together, up to the threshold's
+ * edge: for A >= 0 on [0, 1] the two weighted areas are within a factor 3 of each other.
+ * Returns the bitmask (0: both weights regular). */
+int sweep_weights_scaled(double phi_a, double phi_b, const double coef[3], double extent,
+                         double *omega_a, double *omega_b);
+
+/* sweep_weights_scaled with extent = 0: only a weighted area ≤ 0 or not finite is singular.
+ * Prefer the scaled form, which also catches areas that are rounding noise. */
+int sweep_weights(double phi_a, double phi_b, const double coef[3], double *omega_a,
+                  double *omega_b);
+
+/* Exact i0 = ∫_T (1 − t) dt and i1 = ∫_T t dt for T = { t in [0, 1] : x in P(t) }; both lie in
+ * [0, 1/2], i0 + i1 = |T|. Each edge function e_i(t) = cross(V_{i+1}(t) − V_i(t), x − V_i(t))
+ * is a quadratic in t; x in P(t) iff the e_i(t) that are not zero all have one sign (and at
+ * least one is not zero): this holds for convex P(t) of either orientation, because
+ * Σ_i e_i(t) = 2 A(t) for every x. T is cut at the roots in (0, 1) of all edge functions
+ * (stable quadratic roots), and each piece is tested at its midpoint. Degenerate edges
+ * (SWEEP_COINCIDENT_REL) are skipped. Bounded work: at most 2n + 2 passes over the n edges
+ * (R + 2 for R edge roots in (0, 1), typically 2), no arrays, no recursion — the GPU form.
+ * n < 3 or n > SWEEP_MAX_VERTICES, an infinite vertex, or a NaN x gives (0, 0); a NaN vertex
+ * gives some finite value; no NaN or Inf comes out for any input.
+ * The float twin agrees with this to |Δ| ~1e-6 (99% of points) and ~1e-5 (worst, near an
+ * edge's tangency to x), measured by tests/sweep/test_sweep_glsl.c on float-rounded inputs. */
+void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                    double *i0, double *i1);
+
+/* The reference for tests: the midpoint rule over t with `steps` samples, each a
+ * point-in-polygon test (sweep_point_in_polygon) of x against P(t). Error ≤ (number of
+ * boundaries of T) / steps, plus none for x inside or outside P(t) at every t. */
+void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                          long steps, double *i0, double *i1);
+
+/* Convex hull of the 2n vertices of P_a ∪ P_b (Andrew's monotone chain), CCW from the lowest-x
+ * (then lowest-y) point, collinear and repeated points removed. `out` must hold 2n points.
+ * Returns the hull's point count (1 for all points equal, 2 for collinear ones), 0 for n
+ * outside [1, SWEEP_MAX_VERTICES]. Every point of every P(t) lies inside: this is the region
+ * the graphics pass rasterises. */
+int sweep_hull(const double (*pa)[2], const double (*pb)[2], int n, double (*out)[2]);
+
+/* Crossing-number point-in-polygon test (any simple polygon, either orientation; boundary
+ * points follow the half-open rule). 1 inside, 0 outside. For discrete (flat) mode: the
+ * polygon deposits Φ / |sweep_polygon_area| at the points inside. */
+int sweep_point_in_polygon(const double x[2], const double (*p)[2], int n);
+
+/* Signed shoelace area of a polygon (CCW positive). */
+double sweep_polygon_area(const double (*p)[2], int n);
+
+#endif
