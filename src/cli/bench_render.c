@@ -1,12 +1,224 @@
-/* Placeholder until this benchmark lands; it fails loudly rather than pretending. */
+/* caustics bench render [SCENE]: median GPU time per frame of every integration mode at the
+ * paper's 528×491 (Fig. 13), the fill-rate floor (the same analytic hulls with a constant
+ * fragment shader), and a light-moving frame (trace + upload + GPU + read-back). Timings are
+ * printed, never asserted. */
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
 
 #include "cli/cli.h"
+#include "gpu/gpu_render.h"
+#include "trace/trace.h"
+
+#define BENCH_DEFAULT_FRAMES 9
+#define BENCH_MAX_FRAMES 1000
+
+typedef struct bench_opts {
+    cli_scene_opts scene;
+    int frames, width, height;
+    bool has_device;
+    int device;
+} bench_opts;
+
+typedef struct bench_case {
+    const char *name;
+    int wavelengths;
+    gpu_integrate integrate;
+    int blend_k;
+    bool fill_only;
+} bench_case;
+
+static const bench_case cases[] = {
+    {"analytic", 3, GPU_INTEGRATE_ANALYTIC, 0, false},
+    {"analytic", 20, GPU_INTEGRATE_ANALYTIC, 0, false},
+    {"discrete", 3, GPU_INTEGRATE_DISCRETE, 0, false},
+    {"discrete", 20, GPU_INTEGRATE_DISCRETE, 0, false},
+    {"blend:4", 3, GPU_INTEGRATE_BLEND, 4, false},
+    {"blend:16", 3, GPU_INTEGRATE_BLEND, 16, false},
+    {"blend:64", 3, GPU_INTEGRATE_BLEND, 64, false},
+    {"fill floor", 3, GPU_INTEGRATE_ANALYTIC, 0, true},
+};
+
+typedef struct bench_state {
+    scene scene;
+    optics_ior_model *iors;
+    optics_samples samples;
+    trace_result trace;
+    vk_context ctx;
+    gpu_renderer renderer;
+    bool dispersive;
+} bench_state;
+
+static double now_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
+}
+
+static int compare_doubles(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof v[0], compare_doubles);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static cx_status parse_args(int argc, char **argv, bench_opts *o, cx_diag *d)
+{
+    *o = (bench_opts){.frames = BENCH_DEFAULT_FRAMES};
+    for (int i = 1; i < argc; i++) {
+        int r = cli_scene_option(&o->scene, argc, argv, &i, d);
+        if (r < 0)
+            return d->status;
+        if (r > 0)
+            continue;
+        const char *arg = argv[i], *v = NULL;
+        long k = 0;
+        if (arg[0] != '-') {
+            o->scene.scene_path = arg;
+            continue;
+        }
+        int *slot = !strcmp(arg, "--frames")   ? &o->frames
+                    : !strcmp(arg, "--width")  ? &o->width
+                    : !strcmp(arg, "--height") ? &o->height
+                    : !strcmp(arg, "--device") ? &o->device
+                                               : NULL;
+        if (!slot)
+            return diag_fail(d, CX_INPUT, "bench render: unknown option '%s'", arg);
+        long hi = slot == &o->frames ? BENCH_MAX_FRAMES : GPU_MAX_IMAGE_SIZE;
+        if (cli_option_value(argc, argv, &i, &v, d) != CX_OK ||
+            cli_parse_int(v, slot == &o->device ? 0 : 1, hi, arg, &k, d) != CX_OK)
+            return d->status;
+        *slot = (int)k;
+        o->has_device = o->has_device || slot == &o->device;
+    }
+    return CX_OK;
+}
+
+static cx_status setup(const bench_opts *o, bench_state *b, cx_diag *d)
+{
+    if (cli_load_scene(&o->scene, &b->scene, d) != CX_OK)
+        return d->status;
+    int n = b->scene.caster_count;
+    b->iors = calloc(n > 0 ? (size_t)n : 1, sizeof *b->iors);
+    if (!b->iors)
+        return diag_fail(d, CX_RUNTIME, "out of memory");
+    for (int k = 0; k < n; k++)
+        b->iors[k] = cli_caster_ior(&o->scene, &b->scene.casters[k]);
+    b->dispersive = trace_needs_dispersion(&b->scene, b->iors);
+    vk_context_desc vk = {.has_device_index = o->has_device, .device_index = o->device};
+    if (vk_context_create(&vk, &b->ctx, d) != CX_OK)
+        return d->status;
+    gpu_renderer_desc rd = {.width = o->width, .height = o->height};
+    return gpu_renderer_create(&b->ctx, &rd, &b->renderer, d);
+}
+
+static cx_status retrace(bench_state *b, int wavelengths, cx_diag *d)
+{
+    optics_samples_deinit(&b->samples);
+    optics_samples_desc sd = {.count = b->dispersive ? wavelengths : 1};
+    if (optics_samples_init(&b->samples, &sd, d) != CX_OK)
+        return d->status;
+    trace_desc td = {.scene = &b->scene, .samples = &b->samples, .ior = b->iors};
+    return trace_run(&td, &b->trace, d);
+}
+
+static gpu_frame_desc frame_desc(const bench_state *b, const bench_case *c)
+{
+    return (gpu_frame_desc){.scene = &b->scene, .trace = &b->trace, .samples = &b->samples,
+                            .integrate = c->integrate, .blend_k = c->blend_k,
+                            .fill_only = c->fill_only, .direct_off = true};
+}
+
+static cx_status bench_one(const bench_opts *o, bench_state *b, const bench_case *c, cx_diag *d)
+{
+    if (retrace(b, c->wavelengths, d) != CX_OK)
+        return d->status;
+    gpu_frame_desc f = frame_desc(b, c);
+    gpu_frame_stats st;
+    double *gpu = calloc((size_t)o->frames, sizeof *gpu);
+    double *frame = calloc((size_t)o->frames, sizeof *frame);
+    cx_status s = gpu && frame ? gpu_render_frame(&b->renderer, &f, NULL, &st, d) /* warm-up */
+                               : diag_fail(d, CX_RUNTIME, "out of memory");
+    for (int k = 0; s == CX_OK && k < o->frames; k++) {
+        s = gpu_render_frame(&b->renderer, &f, NULL, &st, d);
+        gpu[k] = st.gpu_ms;
+        frame[k] = st.upload_ms + st.gpu_ms + st.readback_ms;
+    }
+    if (s == CX_OK)
+        printf("%-11s N=%-3d %8ld draws   gpu %9.3f ms   upload+gpu+readback %9.3f ms\n",
+               c->name, b->samples.count, st.draws, median(gpu, o->frames),
+               median(frame, o->frames));
+    free(gpu);
+    free(frame);
+    return s;
+}
+
+/* The light turns by a small angle each frame: everything is redone, trace included. */
+static cx_status bench_moving_light(const bench_opts *o, bench_state *b, cx_diag *d)
+{
+    bench_case c = cases[0];
+    gpu_frame_desc f = frame_desc(b, &c);
+    vec3 dir0 = b->scene.light_count ? b->scene.lights[0].direction : vec3_make(0, -1, 0);
+    double *total = calloc((size_t)o->frames, sizeof *total);
+    cx_status s = total ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
+    for (int k = 0; s == CX_OK && k < o->frames; k++) {
+        double a = 0.01 * (k + 1), t0 = now_ms();
+        vec3 dir = vec3_make(dir0.x * cos(a) - dir0.z * sin(a), dir0.y,
+                             dir0.x * sin(a) + dir0.z * cos(a));
+        gpu_frame_stats st;
+        s = scene_set_light_direction(&b->scene, dir, d);
+        if (s == CX_OK)
+            s = retrace(b, c.wavelengths, d);
+        if (s == CX_OK)
+            s = gpu_render_frame(&b->renderer, &f, NULL, &st, d);
+        total[k] = now_ms() - t0;
+    }
+    if (s == CX_OK)
+        printf("%-11s N=%-3d light moving: trace+upload+gpu+readback %9.3f ms\n", "analytic",
+               b->samples.count, median(total, o->frames));
+    free(total);
+    return s;
+}
 
 int cli_bench_render(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "caustics: this benchmark is not available in this build yet\n");
-    return 1;
+    if (argc >= 2 && cli_is_help(argv[1])) {
+        printf("usage: caustics bench render [SCENE] [--frames N] [--width W] [--height H]\n"
+               "                             [--device N] [scene options]\n"
+               "Median GPU ms per frame (GPU timestamps) at 528x491 by default, direct light "
+               "off.\n%s", cli_scene_options_help());
+        return 0;
+    }
+    bench_opts o;
+    cx_diag d = {0};
+    static bench_state b;
+    memset(&b, 0, sizeof b);
+    cx_status s = parse_args(argc, argv, &o, &d);
+    if (s == CX_OK)
+        s = setup(&o, &b, &d);
+    if (s == CX_OK)
+        printf("device: %s, %dx%d, %d frames per case (median)\n", b.ctx.properties.deviceName,
+               b.renderer.width, b.renderer.height, o.frames);
+    for (size_t k = 0; s == CX_OK && k < sizeof cases / sizeof cases[0]; k++)
+        s = bench_one(&o, &b, &cases[k], &d);
+    if (s == CX_OK)
+        s = bench_moving_light(&o, &b, &d);
+    gpu_renderer_destroy(&b.renderer);
+    vk_context_destroy(&b.ctx);
+    trace_result_free(&b.trace);
+    optics_samples_deinit(&b.samples);
+    free(b.iors);
+    scene_free(&b.scene);
+    if (s != CX_OK) {
+        diag_print(&d);
+        return s;
+    }
+    return b.ctx.validation && b.ctx.message_count > 0 ? 1 : 0;
 }

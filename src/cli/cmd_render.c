@@ -1,12 +1,398 @@
-/* Placeholder until the render command lands; it fails loudly rather than pretending. */
+/* caustics render [SCENE] -o out.png: trace the scene, render the plane headless, write the
+ * images and the stats. */
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
 
 #include "cli/cli.h"
+#include "gpu/gpu_render.h"
+#include "io/image.h"
+#include "io/json.h"
+#include "trace/trace.h"
+
+typedef struct render_opts {
+    cli_scene_opts scene;
+    const char *png, *pfm, *exr, *stats;
+    int width, height;
+    bool has_extent;
+    double extent[4];
+    gpu_integrate integrate;
+    int blend_k;
+    int wavelengths;
+    int lambda_count;
+    double lambdas[OPTICS_MAX_SAMPLES];
+    int depth;
+    double min_flux;
+    bool direct_off;
+    io_tonemap tonemap;
+    bool has_device;
+    int device;
+} render_opts;
+
+static void print_help(FILE *out)
+{
+    fprintf(out,
+            "usage: caustics render [SCENE] -o OUT.png [OPTIONS]\n\n"
+            "Traces SCENE (default %s) and renders the caustic on its plane, headless.\n\n"
+            "  -o FILE              tone-mapped sRGB PNG\n"
+            "  --pfm FILE           linear float image, Portable Float Map\n"
+            "  --exr FILE           linear float image, OpenEXR (uncompressed)\n"
+            "  --stats FILE.json    energy balance, extent and stage times\n"
+            "  --width W --height H image size, 1..16384 (default %dx%d)\n"
+            "  --extent X0,Z0,X1,Z1 plane region (default: fitted to the caustic and shadow)\n"
+            "  --integrate MODE     analytic (default), discrete, or blend:K\n"
+            "  --wavelengths N      wavelength samples (default 3; 1 without dispersion)\n"
+            "  --lambdas L1,L2,...  explicit wavelengths in nm, increasing, 380..780\n"
+            "  --depth D            interactions per path (default %d)\n"
+            "  --min-flux F         relative flux cut-off (default %g; < 0: none)\n"
+            "  --direct on|off      direct light and the casters' shadow (default on)\n"
+            "  --exposure EV|auto   PNG exposure in stops, or auto (default)\n"
+            "  --device N           Vulkan device index (default: first discrete GPU)\n%s",
+            CLI_DEFAULT_SCENE, GPU_DEFAULT_WIDTH, GPU_DEFAULT_HEIGHT, TRACE_DEFAULT_DEPTH,
+            TRACE_DEFAULT_MIN_FLUX, cli_scene_options_help());
+}
+
+/* ---- options -------------------------------------------------------------------------- */
+
+static cx_status parse_integrate(const char *v, render_opts *o, cx_diag *d)
+{
+    if (strcmp(v, "analytic") == 0) {
+        o->integrate = GPU_INTEGRATE_ANALYTIC;
+    } else if (strcmp(v, "discrete") == 0) {
+        o->integrate = GPU_INTEGRATE_DISCRETE;
+    } else if (strncmp(v, "blend:", 6) == 0) {
+        long k;
+        if (cli_parse_int(v + 6, 1, GPU_MAX_BLEND_K, "--integrate blend:K", &k, d) != CX_OK)
+            return d->status;
+        o->integrate = GPU_INTEGRATE_BLEND;
+        o->blend_k = (int)k;
+    } else {
+        return diag_fail(d, CX_INPUT, "--integrate: '%s' is not analytic, discrete or blend:K", v);
+    }
+    return CX_OK;
+}
+
+static cx_status parse_lambdas(const char *v, render_opts *o, cx_diag *d)
+{
+    int n = 1;
+    for (const char *c = v; *c; c++)
+        n += *c == ',';
+    if (n > OPTICS_MAX_SAMPLES)
+        return diag_fail(d, CX_INPUT, "--lambdas: more than %d wavelengths", OPTICS_MAX_SAMPLES);
+    if (cli_parse_doubles(v, n, "--lambdas", o->lambdas, d) != CX_OK)
+        return d->status;
+    for (int k = 0; k < n; k++)
+        if (o->lambdas[k] < OPTICS_LAMBDA_MIN_NM || o->lambdas[k] > OPTICS_LAMBDA_MAX_NM ||
+            (k > 0 && !(o->lambdas[k] > o->lambdas[k - 1])))
+            return diag_fail(d, CX_INPUT, "--lambdas: '%s' is not increasing within %g..%g nm",
+                             v, OPTICS_LAMBDA_MIN_NM, OPTICS_LAMBDA_MAX_NM);
+    o->lambda_count = n;
+    return CX_OK;
+}
+
+static cx_status parse_extent(const char *v, render_opts *o, cx_diag *d)
+{
+    if (cli_parse_doubles(v, 4, "--extent X0,Z0,X1,Z1", o->extent, d) != CX_OK)
+        return d->status;
+    if (o->extent[0] == o->extent[2] || o->extent[1] == o->extent[3])
+        return diag_fail(d, CX_INPUT, "--extent: '%s' is empty", v);
+    o->has_extent = true;
+    return CX_OK;
+}
+
+static cx_status parse_switch(const char *v, const char *what, bool *off, cx_diag *d)
+{
+    if (strcmp(v, "on") != 0 && strcmp(v, "off") != 0)
+        return diag_fail(d, CX_INPUT, "%s: '%s' is not on or off", what, v);
+    *off = strcmp(v, "off") == 0;
+    return CX_OK;
+}
+
+static cx_status parse_exposure(const char *v, render_opts *o, cx_diag *d)
+{
+    o->tonemap.auto_exposure = strcmp(v, "auto") == 0;
+    if (o->tonemap.auto_exposure)
+        return CX_OK;
+    return cli_parse_double(v, -64, 64, "--exposure", &o->tonemap.exposure_ev, d);
+}
+
+static cx_status parse_int_option(const char *v, const char *what, long lo, long hi, int *out,
+                                  cx_diag *d)
+{
+    long k;
+    if (cli_parse_int(v, lo, hi, what, &k, d) != CX_OK)
+        return d->status;
+    *out = (int)k;
+    return CX_OK;
+}
+
+static const char *const valued_options[] = {
+    "-o", "--pfm", "--exr", "--stats", "--width", "--height", "--extent", "--integrate",
+    "--wavelengths", "--lambdas", "--depth", "--min-flux", "--direct", "--exposure", "--device",
+};
+
+static bool is_valued_option(const char *arg)
+{
+    for (size_t k = 0; k < sizeof valued_options / sizeof valued_options[0]; k++)
+        if (strcmp(arg, valued_options[k]) == 0)
+            return true;
+    return false;
+}
+
+/* Output files: the option's slot, or NULL when arg names none. */
+static const char **output_slot(const char *arg, render_opts *o)
+{
+    return !strcmp(arg, "-o")        ? &o->png
+           : !strcmp(arg, "--pfm")   ? &o->pfm
+           : !strcmp(arg, "--exr")   ? &o->exr
+           : !strcmp(arg, "--stats") ? &o->stats
+                                     : NULL;
+}
+
+/* Option `arg` (one of valued_options) with its value v. */
+static cx_status parse_valued(const char *arg, const char *v, render_opts *o, cx_diag *d)
+{
+    const char **slot = output_slot(arg, o);
+    if (slot) {
+        *slot = v;
+        return CX_OK;
+    }
+    if (!strcmp(arg, "--width"))
+        return parse_int_option(v, arg, 1, GPU_MAX_IMAGE_SIZE, &o->width, d);
+    if (!strcmp(arg, "--height"))
+        return parse_int_option(v, arg, 1, GPU_MAX_IMAGE_SIZE, &o->height, d);
+    if (!strcmp(arg, "--extent"))
+        return parse_extent(v, o, d);
+    if (!strcmp(arg, "--integrate"))
+        return parse_integrate(v, o, d);
+    if (!strcmp(arg, "--wavelengths"))
+        return parse_int_option(v, arg, 1, OPTICS_MAX_SAMPLES, &o->wavelengths, d);
+    if (!strcmp(arg, "--lambdas"))
+        return parse_lambdas(v, o, d);
+    if (!strcmp(arg, "--depth"))
+        return parse_int_option(v, arg, 1, 1024, &o->depth, d);
+    if (!strcmp(arg, "--min-flux"))
+        return cli_parse_double(v, -1.0, 1.0, arg, &o->min_flux, d);
+    if (!strcmp(arg, "--direct"))
+        return parse_switch(v, arg, &o->direct_off, d);
+    if (!strcmp(arg, "--exposure"))
+        return parse_exposure(v, o, d);
+    o->has_device = true; /* --device */
+    return parse_int_option(v, arg, 0, 63, &o->device, d);
+}
+
+static cx_status parse_args(int argc, char **argv, render_opts *o, cx_diag *d)
+{
+    *o = (render_opts){.tonemap = {.auto_exposure = true}};
+    for (int i = 1; i < argc; i++) {
+        int r = cli_scene_option(&o->scene, argc, argv, &i, d);
+        if (r < 0)
+            return d->status;
+        if (r > 0)
+            continue;
+        const char *arg = argv[i], *v = NULL;
+        if (arg[0] != '-' || arg[1] == '\0') {
+            if (o->scene.scene_path)
+                return diag_fail(d, CX_INPUT, "render: more than one scene ('%s', '%s')",
+                                 o->scene.scene_path, arg);
+            o->scene.scene_path = arg;
+            continue;
+        }
+        if (!is_valued_option(arg))
+            return diag_fail(d, CX_INPUT, "render: unknown option '%s' (try --help)", arg);
+        if (cli_option_value(argc, argv, &i, &v, d) != CX_OK ||
+            parse_valued(arg, v, o, d) != CX_OK)
+            return d->status;
+    }
+    if (!o->png && !o->pfm && !o->exr && !o->stats)
+        return diag_fail(d, CX_INPUT, "render: nothing to write (give -o, --pfm, --exr or --stats)");
+    return CX_OK;
+}
+
+/* ---- the work ------------------------------------------------------------------------- */
+
+static double now_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
+}
+
+typedef struct render_run {
+    scene scene;
+    optics_ior_model *iors;
+    optics_samples samples;
+    trace_result trace;
+    vk_context ctx;
+    gpu_renderer renderer;
+    gpu_image image;
+    gpu_frame_stats frame;
+    double trace_ms, total_ms;
+} render_run;
+
+/* One sample when nothing depends on the wavelength (DESIGN §9), else N or --lambdas. */
+static cx_status make_samples(const render_opts *o, render_run *r, cx_diag *d)
+{
+    bool dispersive = trace_needs_dispersion(&r->scene, r->iors);
+    optics_samples_desc desc = {.count = o->wavelengths ? o->wavelengths : 3};
+    if (o->lambda_count > 0)
+        desc = (optics_samples_desc){.count = o->lambda_count, .lambdas = o->lambdas};
+    if (!dispersive)
+        desc = (optics_samples_desc){.count = 1};
+    return optics_samples_init(&r->samples, &desc, d);
+}
+
+static cx_status trace_scene(const render_opts *o, render_run *r, cx_diag *d)
+{
+    if (cli_load_scene(&o->scene, &r->scene, d) != CX_OK)
+        return d->status;
+    int n = r->scene.caster_count;
+    r->iors = calloc(n > 0 ? (size_t)n : 1, sizeof *r->iors);
+    if (!r->iors)
+        return diag_fail(d, CX_RUNTIME, "out of memory");
+    for (int k = 0; k < n; k++)
+        r->iors[k] = cli_caster_ior(&o->scene, &r->scene.casters[k]);
+    if (make_samples(o, r, d) != CX_OK)
+        return d->status;
+    trace_desc desc = {.scene = &r->scene, .samples = &r->samples, .ior = r->iors,
+                       .depth = o->depth, .min_flux = o->min_flux};
+    double t0 = now_ms();
+    cx_status s = trace_run(&desc, &r->trace, d);
+    r->trace_ms = now_ms() - t0;
+    return s;
+}
+
+static cx_status render_scene(const render_opts *o, render_run *r, cx_diag *d)
+{
+    vk_context_desc vk = {.has_device_index = o->has_device, .device_index = o->device};
+    if (vk_context_create(&vk, &r->ctx, d) != CX_OK)
+        return d->status;
+    gpu_renderer_desc rd = {.width = o->width, .height = o->height};
+    if (gpu_renderer_create(&r->ctx, &rd, &r->renderer, d) != CX_OK)
+        return d->status;
+    gpu_frame_desc f = {.scene = &r->scene, .trace = &r->trace, .samples = &r->samples,
+                        .integrate = o->integrate, .blend_k = o->blend_k,
+                        .direct_off = o->direct_off, .has_extent = o->has_extent};
+    memcpy(f.extent, o->extent, sizeof f.extent);
+    return gpu_render_frame(&r->renderer, &f, &r->image, &r->frame, d);
+}
+
+static void mode_name(const render_opts *o, char *buf, size_t size)
+{
+    if (o->integrate == GPU_INTEGRATE_BLEND)
+        snprintf(buf, size, "blend:%d", o->blend_k ? o->blend_k : GPU_DEFAULT_BLEND_K);
+    else
+        snprintf(buf, size, "%s", o->integrate == GPU_INTEGRATE_DISCRETE ? "discrete" : "analytic");
+}
+
+static void write_stats_fields(json_writer *w, const render_opts *o, const render_run *r)
+{
+    const trace_stats *t = &r->trace.stats;
+    char mode[32];
+    mode_name(o, mode, sizeof mode);
+    json_kv_string(w, "scene", r->scene.path);
+    json_kv_string(w, "device", r->ctx.properties.deviceName);
+    json_kv_string(w, "mode", mode);
+    json_kv_int(w, "width", r->renderer.width);
+    json_kv_int(w, "height", r->renderer.height);
+    json_kv_vec(w, "extent", r->frame.extent, 4);
+    json_kv_int(w, "wavelengths", r->samples.count);
+    json_kv_vec(w, "lambdas_nm", r->samples.lambda_nm, r->samples.count);
+    json_kv_number(w, "incident_flux", t->incident_flux);
+    json_kv_number(w, "entering_flux", t->incident_flux);
+    json_kv_number(w, "exit_flux", t->exit_flux);
+    json_kv_number(w, "plane_flux", t->plane_flux);
+    json_kv_number(w, "absorbed_flux", t->absorbed_flux);
+    json_kv_number(w, "cutoff_flux", t->cutoff_flux);
+    json_kv_int(w, "beams", t->beams);
+    json_kv_int(w, "batches", t->batches);
+    json_kv_bool(w, "direct", !o->direct_off);
+    json_kv_number(w, "direct_irradiance", r->frame.direct_irradiance);
+    json_kv_number(w, "image_flux", r->frame.image_flux);
+    json_kv_number(w, "extent_flux", r->frame.extent_flux);
+    json_kv_number(w, "partial_flux", r->frame.partial_flux);
+    json_kv_int(w, "draws", r->frame.draws);
+    json_kv_int(w, "nonfinite_pixels", r->frame.nonfinite_pixels);
+    json_kv_number(w, "trace_ms", r->trace_ms);
+    json_kv_number(w, "upload_ms", r->frame.upload_ms);
+    json_kv_number(w, "compute_ms", r->frame.compute_ms);
+    json_kv_number(w, "raster_ms", r->frame.raster_ms);
+    json_kv_number(w, "gpu_ms", r->frame.gpu_ms);
+    json_kv_number(w, "readback_ms", r->frame.readback_ms);
+    json_kv_number(w, "total_ms", r->total_ms);
+}
+
+static cx_status write_stats(const char *path, const render_opts *o, const render_run *r,
+                             cx_diag *d)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return diag_fail(d, CX_RUNTIME, "%s: cannot create the stats file", path);
+    json_writer w;
+    json_init(&w, f);
+    json_object_begin(&w);
+    write_stats_fields(&w, o, r);
+    json_object_end(&w);
+    bool ok = json_finish(&w);
+    ok = fclose(f) == 0 && ok;
+    return ok ? CX_OK : diag_fail(d, CX_RUNTIME, "%s: write failed", path);
+}
+
+static cx_status write_outputs(const render_opts *o, render_run *r, cx_diag *d)
+{
+    const gpu_image *img = &r->image;
+    if (o->png && io_write_png(o->png, img->width, img->height, img->rgb, &o->tonemap, d))
+        return d->status;
+    if (o->pfm && io_write_pfm(o->pfm, img->width, img->height, img->rgb, d) != CX_OK)
+        return d->status;
+    if (o->exr && io_write_exr(o->exr, img->width, img->height, img->rgb, d) != CX_OK)
+        return d->status;
+    return CX_OK;
+}
+
+static void run_free(render_run *r)
+{
+    gpu_image_free(&r->image);
+    gpu_renderer_destroy(&r->renderer);
+    vk_context_destroy(&r->ctx);
+    trace_result_free(&r->trace);
+    optics_samples_deinit(&r->samples);
+    free(r->iors);
+    scene_free(&r->scene);
+}
 
 int cli_render(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "caustics: 'render' is not available in this build yet\n");
-    return 1;
+    if (argc >= 2 && cli_is_help(argv[1])) {
+        print_help(stdout);
+        return 0;
+    }
+    render_opts o;
+    cx_diag d = {0};
+    if (parse_args(argc, argv, &o, &d) != CX_OK) {
+        diag_print(&d);
+        return d.status;
+    }
+    double t0 = now_ms();
+    static render_run r;
+    memset(&r, 0, sizeof r);
+    cx_status s = trace_scene(&o, &r, &d);
+    if (s == CX_OK)
+        s = render_scene(&o, &r, &d);
+    r.total_ms = now_ms() - t0;
+    if (s == CX_OK)
+        s = write_outputs(&o, &r, &d);
+    if (s == CX_OK && o.stats)
+        s = write_stats(o.stats, &o, &r, &d);
+    run_free(&r);
+    if (s != CX_OK) {
+        diag_print(&d);
+        return s;
+    }
+    if (r.ctx.validation && r.ctx.message_count > 0) {
+        fprintf(stderr, "caustics: %d Vulkan validation message(s)\n", r.ctx.message_count);
+        return CX_RUNTIME;
+    }
+    return 0;
 }

@@ -1,5 +1,5 @@
 # Image writers and JSON output. Depends on nothing above it.
-io_sources = files('json.c')
+io_sources = files('json.c', 'image.c')
 io_lib = static_library('cx_io', io_sources,
   include_directories : src_inc,
   dependencies : [common_dep, stb_dep])

@@ -1,0 +1,41 @@
+// The colour a draw record deposits at each sample point of the pixel (the shader runs per
+// sample; gl_SamplePosition is the pixel centre on a single-sample target), added into the
+// float target:
+//   analytic sweep  c_a (ω_a i0 + f_a) + c_b (ω_b i1 + f_b),  (i0, i1) = sweep_coverage(x)
+//   flat polygon    c_a w_a (1 - t) + c_b w_b t                (t = 0 unless blending)
+#version 460
+#extension GL_GOOGLE_include_directive : require
+
+#include "bindings.glsl"
+
+layout(location = 0) flat in uint v_record;
+layout(location = 1) flat in float v_t;
+layout(location = 0) out vec4 out_colour;
+
+uint g_pa, g_pb;
+vec2 g_origin;
+#define SWEEP_VERTEX_A(i) (plane[g_pa + (i)] - g_origin)
+#define SWEEP_VERTEX_B(i) (plane[g_pb + (i)] - g_origin)
+#include "sweep.glsl"
+
+void main()
+{
+    gpu_sweep rec = sweeps[v_record];
+    vec3 rgb;
+    if (rec.kind == GPU_SWEEP_POLY) {
+        rgb = rec.colour_a.rgb * (rec.colour_a.w * (1.0 - v_t)) +
+              rec.colour_b.rgb * (rec.colour_b.w * v_t);
+    } else {
+        vec2 w = vec2(rec.colour_a.w, rec.colour_b.w), it = vec2(0.0);
+        if (w != vec2(0.0)) {
+            g_pa = rec.poly_a;
+            g_pb = rec.poly_b;
+            g_origin = rec.origin;
+            vec2 x = pixel_point(floor(gl_FragCoord.xy) + gl_SamplePosition);
+            it = sweep_coverage(x - rec.origin, rec.vertex_count);
+        }
+        rgb = rec.colour_a.rgb * (w.x * it.x + rec.spread.x) +
+              rec.colour_b.rgb * (w.y * it.y + rec.spread.y);
+    }
+    out_colour = vec4(rgb, 0.0);
+}

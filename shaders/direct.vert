@@ -1,0 +1,8 @@
+// One triangle covering the whole target, for the direct light.
+#version 460
+
+void main()
+{
+    vec2 p = vec2(float((gl_VertexIndex << 1) & 2), float(gl_VertexIndex & 2));
+    gl_Position = vec4(2.0 * p - 1.0, 0.0, 1.0);
+}

@@ -1,0 +1,246 @@
+// Sweep building (DESIGN §6): one invocation per draw record. Record j of a batch with S
+// samples is, in analytic and blend modes, the sweep between plane slots j and j + 1 (slot 0
+// and slot S + 1 are the virtual black ends, zero flux), or with S = 1 the flat polygon; in
+// discrete mode (and for polygons too big for the sweep maths) sample j's flat polygon. Each
+// invocation writes its record, its hull and its VkDrawIndirectCommand: no CPU loop.
+//
+// Energy: a sweep's weights make it deposit exactly half of each sample's flux (sweep.glsl);
+// a flat polygon deposits Φ / A over its area A; a side whose area vanishes (a focus) is
+// spread over the hull or, when the hull vanishes too, splatted into the pixel holding the
+// mean of the vertices, divided by the pixel's area (the rule of src/gpu/sweep.h). Records
+// smaller than a pixel both ways are splatted the same way.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+
+#define BINDINGS_WRITE
+#include "bindings.glsl"
+
+layout(local_size_x = GPU_WORKGROUP_SIZE) in;
+
+uint g_pa, g_pb;
+vec2 g_origin;
+#define SWEEP_VERTEX_A(i) (plane[g_pa + (i)] - g_origin)
+#define SWEEP_VERTEX_B(i) (plane[g_pb + (i)] - g_origin)
+#include "sweep.glsl"
+
+// The batch whose records include r (batches are in record order).
+uint find_batch(uint r)
+{
+    uint lo = 0u, hi = pc.batch_count - 1u;
+    while (lo < hi) {
+        uint mid = (lo + hi + 1u) / 2u;
+        if (batches[mid].sweep_first <= r) lo = mid; else hi = mid - 1u;
+    }
+    return lo;
+}
+
+uint first_instance(uint r) { return pc.mode == GPU_MODE_BLEND ? r * pc.blend_k : r; }
+
+// Point m of P_a ∪ P_b (m < 2n), relative to g_origin.
+vec2 sweep_point(uint m, uint n) { return m < n ? SWEEP_VERTEX_A(m) : SWEEP_VERTEX_B(m - n); }
+
+// Signed area and size of polygon buffer[first ..], relative to its vertex 0.
+vec2 polygon_area_extent(uint first, uint n, bool hull)
+{
+    vec2 p0 = hull ? hulls[first] : plane[first];
+    float area = 0.0, ext = 0.0;
+    for (uint i = 1u; i + 1u < n; i++) {
+        vec2 a = (hull ? hulls[first + i] : plane[first + i]) - p0;
+        vec2 b = (hull ? hulls[first + i + 1u] : plane[first + i + 1u]) - p0;
+        area += sweep_cross2(a, b);
+        ext = max(ext, max(max(abs(a.x), abs(a.y)), max(abs(b.x), abs(b.y))));
+    }
+    return vec2(0.5 * area, ext);
+}
+
+// Gift-wrapping convex hull of P_a ∪ P_b, counter-clockwise, written to hulls[out ..]; its
+// vertices are input points, so it contains every P(t). Returns its size, or the bounding
+// rectangle's 4 corners should rounding keep it from closing.
+uint build_hull(uint n, uint out_first)
+{
+    uint m = 2u * n, start = 0u;
+    vec2 ps = sweep_point(0u, n);
+    for (uint k = 1u; k < m; k++) {
+        vec2 q = sweep_point(k, n);
+        if (q.x < ps.x || (q.x == ps.x && q.y < ps.y)) { start = k; ps = q; }
+    }
+    uint p = start;
+    vec2 pp = ps;
+    for (uint h = 0u; h < m; h++) {
+        hulls[out_first + h] = pp + g_origin;
+        uint q = p + 1u < m ? p + 1u : 0u;
+        vec2 pq = sweep_point(q, n);
+        for (uint k = 0u; k < m; k++) {
+            vec2 pk = sweep_point(k, n);
+            float c = sweep_cross2(pq - pp, pk - pp);
+            if (c < 0.0 || (c == 0.0 && dot(pk - pp, pk - pp) > dot(pq - pp, pq - pp))) {
+                q = k;
+                pq = pk;
+            }
+        }
+        if (pq == ps) return h + 1u;
+        p = q;
+        pp = pq;
+    }
+    vec2 lo = ps, hi = ps;
+    for (uint k = 0u; k < m; k++) {
+        lo = min(lo, sweep_point(k, n));
+        hi = max(hi, sweep_point(k, n));
+    }
+    hulls[out_first + 0u] = g_origin + lo;
+    hulls[out_first + 1u] = g_origin + vec2(hi.x, lo.y);
+    hulls[out_first + 2u] = g_origin + hi;
+    hulls[out_first + 3u] = g_origin + vec2(lo.x, hi.y);
+    return 4u;
+}
+
+// Replaces the record's hull with the square of the pixel holding the vertices' mean and
+// turns flux (flux_a, flux_b) into irradiance over it. Returns the hull size (0: off-image).
+uint splat_pixel(inout gpu_sweep rec, uint n, vec2 flux)
+{
+    vec2 mean = vec2(0.0);
+    for (uint k = 0u; k < 2u * n; k++) mean += sweep_point(k, n);
+    mean = g_origin + mean / float(2u * n);
+    vec2 pixel = (pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height));
+    vec2 cell = floor((mean - pc.extent.xy) / pixel);
+    rec.kind = GPU_SWEEP_HULL;
+    rec.colour_a.w = 0.0;
+    rec.colour_b.w = 0.0;
+    rec.spread = flux / (pixel.x * pixel.y);
+    if (!(cell.x >= 0.0 && cell.y >= 0.0 && cell.x < float(pc.width) &&
+          cell.y < float(pc.height)))
+        return 0u;
+    vec2 lo = pc.extent.xy + cell * pixel, hi = lo + pixel;
+    hulls[rec.hull_first + 0u] = lo;
+    hulls[rec.hull_first + 1u] = vec2(hi.x, lo.y);
+    hulls[rec.hull_first + 2u] = hi;
+    hulls[rec.hull_first + 3u] = vec2(lo.x, hi.y);
+    return 4u;
+}
+
+// True when every point of P_a ∪ P_b fits in less than a pixel both ways: point sampling would
+// hit it in one pixel centre or none, so it is splatted instead (energy kept, position to a
+// pixel).
+bool sub_pixel(uint n)
+{
+    vec2 lo = sweep_point(0u, n), hi = lo;
+    for (uint k = 1u; k < 2u * n; k++) {
+        lo = min(lo, sweep_point(k, n));
+        hi = max(hi, sweep_point(k, n));
+    }
+    vec2 pixel = (pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height));
+    return all(lessThan(hi - lo, abs(pixel)));
+}
+
+uint fan_vertices(uint n) { return n >= 3u ? 3u * (n - 2u) : 0u; }
+
+void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
+{
+    gpu_beam beam = beams[b.beam_first + s];
+    uint v = b.vertex_count;
+    g_pa = g_pb = rec.poly_a = rec.poly_b = b.plane_first + (s + 1u) * v;
+    g_origin = rec.origin = plane[g_pa];
+    rec.colour_a = vec4(beam.colour.rgb, 0.0);
+    vec2 ae = polygon_area_extent(g_pa, v, false);
+    float area = abs(ae.x);
+    if (area > GPU_SINGULAR_REL * ae.y * ae.y && area < 3.0e38 && !sub_pixel(v)) {
+        rec.kind = GPU_SWEEP_POLY;
+        rec.colour_a.w = beam.colour.a / area;
+        draws[r] = uvec4(fan_vertices(v), 1u, 0u, first_instance(r));
+    } else {
+        uint h = splat_pixel(rec, v, vec2(beam.colour.a, 0.0));
+        draws[r] = uvec4(fan_vertices(h), 1u, 0u, first_instance(r));
+    }
+}
+
+// Analytic sweep: weights from sweep.glsl, hull, and the singular sides' flat share.
+void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
+{
+    uint v = rec.vertex_count;
+    if (sub_pixel(v)) {
+        draws[r] = uvec4(fan_vertices(splat_pixel(rec, v, 0.5 * phi)), 1u, 0u, first_instance(r));
+        return;
+    }
+    vec2 omega = sweep_weights_scaled(phi.x, phi.y, sweep_area_quadratic(v), sweep_extent(v));
+    rec.colour_a.w = omega.x;
+    rec.colour_b.w = omega.y;
+    uint h = build_hull(v, rec.hull_first);
+    bvec2 singular = bvec2(phi.x != 0.0 && omega.x == 0.0, phi.y != 0.0 && omega.y == 0.0);
+    if (any(singular)) {
+        vec2 share = vec2(singular.x ? 0.5 * phi.x : 0.0, singular.y ? 0.5 * phi.y : 0.0);
+        vec2 ae = polygon_area_extent(rec.hull_first, h, true);
+        if (h >= 3u && abs(ae.x) > GPU_SINGULAR_REL * ae.y * ae.y)
+            rec.spread = share / abs(ae.x);
+        else
+            h = splat_pixel(rec, v, share + vec2(singular.x ? 0.0 : 0.5 * phi.x,
+                                                 singular.y ? 0.0 : 0.5 * phi.y));
+    }
+    draws[r] = uvec4(fan_vertices(h), 1u, 0u, first_instance(r));
+}
+
+// Blend (paper §5.1): K flat polygons at t_k = (k + 1/2)/K, each depositing its share of
+// each side's half flux in proportion to (1 - t_k)|A_k| or t_k |A_k|, so energy is exact.
+void build_blend(uint r, vec2 phi, inout gpu_sweep rec)
+{
+    uint v = rec.vertex_count, k_count = pc.blend_k;
+    vec2 moment = vec2(0.0);
+    for (uint k = 0u; k < k_count; k++) {
+        float t = (float(k) + 0.5) / float(k_count), area = 0.0;
+        vec2 p0 = mix(SWEEP_VERTEX_A(0u), SWEEP_VERTEX_B(0u), t);
+        for (uint i = 1u; i + 1u < v; i++)
+            area += sweep_cross2(mix(SWEEP_VERTEX_A(i), SWEEP_VERTEX_B(i), t) - p0,
+                                 mix(SWEEP_VERTEX_A(i + 1u), SWEEP_VERTEX_B(i + 1u), t) - p0);
+        moment += abs(0.5 * area) * vec2(1.0 - t, t);
+    }
+    float ext = sweep_extent(v), floor_area = GPU_SINGULAR_REL * ext * ext;
+    if (moment.x + moment.y > floor_area && moment.x + moment.y < 3.0e38 && !sub_pixel(v)) {
+        rec.kind = GPU_SWEEP_POLY;
+        rec.colour_a.w = moment.x > 0.0 ? 0.5 * phi.x / moment.x : 0.0;
+        rec.colour_b.w = moment.y > 0.0 ? 0.5 * phi.y / moment.y : 0.0;
+        draws[r] = uvec4(fan_vertices(v), k_count, 0u, first_instance(r));
+    } else {
+        uint h = splat_pixel(rec, v, 0.5 * phi);
+        draws[r] = uvec4(fan_vertices(h), 1u, 0u, first_instance(r));
+    }
+}
+
+void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
+{
+    uint v = b.vertex_count, last = b.sample_count;
+    g_pa = rec.poly_a = b.plane_first + j * v;
+    g_pb = rec.poly_b = g_pa + v;
+    g_origin = rec.origin = plane[j > 0u ? g_pa : g_pb];
+    vec4 a = j > 0u ? beams[b.beam_first + j - 1u].colour : vec4(0.0);
+    vec4 c = j < last ? beams[b.beam_first + j].colour : vec4(0.0);
+    rec.colour_a = vec4(a.rgb, 0.0);
+    rec.colour_b = vec4(c.rgb, 0.0);
+    if (pc.mode == GPU_MODE_BLEND)
+        build_blend(r, vec2(a.a, c.a), rec);
+    else
+        build_analytic(r, vec2(a.a, c.a), rec);
+}
+
+void main()
+{
+    uint r = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x *
+             GPU_WORKGROUP_SIZE;
+    if (r >= pc.sweep_count) return;
+    gpu_batch b = batches[find_batch(r)];
+    uint j = r - b.sweep_first, v = b.vertex_count;
+    gpu_sweep rec;
+    rec.colour_a = rec.colour_b = vec4(0.0);
+    rec.spread = vec2(0.0);
+    rec.vertex_count = v;
+    rec.kind = GPU_SWEEP_HULL;
+    rec.hull_first = b.hull_first + j * max(2u * v, 4u);
+    rec.reserved0 = rec.reserved1 = 0u;
+    bool flat_polygon = pc.mode == GPU_MODE_DISCRETE || b.sample_count == 1u ||
+                (pc.mode == GPU_MODE_ANALYTIC && v > GPU_SWEEP_MAX_VERTICES);
+    if (flat_polygon)
+        build_flat(r, b, b.sample_count == 1u ? 0u : j, rec);
+    else
+        build_sweep(r, b, j, rec);
+    uint fan = draws[r].x;
+    rec.hull_count = rec.kind == GPU_SWEEP_HULL && fan > 0u ? fan / 3u + 2u : 0u;
+    sweeps[r] = rec;
+}

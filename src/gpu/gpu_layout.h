@@ -1,0 +1,135 @@
+/* The one header shared by the C renderer and the GLSL shaders: descriptor bindings,
+ * workgroup sizes, and the std430 layouts of every buffer record.
+ *
+ * Included from C (which sees plain typedef'd structs of floats and uint32_t, size-checked
+ * against std430 below) and from GLSL (VULKAN is defined there, and the same macros expand to
+ * GLSL structs). #defines and struct layouts only: no code.
+ *
+ * Coordinates. Every world position reaches the GPU as float relative to a world anchor near
+ * the casters (subtracted in double on the CPU), so float precision is relative to the scene's
+ * size and not to its distance from the origin. The plane has an orthonormal basis (u, v) and
+ * normal n; plane point (a, b) is world point anchor + a u + b v + (offset along n). For the
+ * horizontal plane (n = +y), u = +x and v = +z: image columns run along world x and rows (top
+ * row first) along world z, seen from above. */
+#ifndef CAUSTICS_GPU_LAYOUT_H
+#define CAUSTICS_GPU_LAYOUT_H
+
+/* ---- descriptor set 0, all storage buffers ------------------------------------------- */
+#define GPU_BINDING_VERTICES 0    /* gpu_vertex[]: batch vertex ray origins (input) */
+#define GPU_BINDING_BEAMS 1       /* gpu_beam[]: per-beam direction, colour, flux (input) */
+#define GPU_BINDING_BATCHES 2     /* gpu_batch[] (input) */
+#define GPU_BINDING_PLANE 3       /* vec2[]: projected polygons, (S + 2) · V per batch */
+#define GPU_BINDING_SWEEPS 4      /* gpu_sweep[]: one record per draw */
+#define GPU_BINDING_HULLS 5       /* vec2[]: sweep hulls (analytic mode) */
+#define GPU_BINDING_DRAWS 6       /* VkDrawIndirectCommand[] as uvec4 */
+#define GPU_BINDING_SHADOW 7      /* vec2[]: the casters' shadow, a convex polygon (input) */
+#define GPU_BINDING_COUNT 8
+
+#define GPU_WORKGROUP_SIZE 64
+
+/* Integration modes (DESIGN §6). */
+#define GPU_MODE_ANALYTIC 0
+#define GPU_MODE_DISCRETE 1
+#define GPU_MODE_BLEND 2
+
+/* Kinds of draw record. */
+#define GPU_SWEEP_HULL 0 /* rasterise the hull; per pixel the exact t-integral plus flat parts */
+#define GPU_SWEEP_POLY 1 /* rasterise polygon lerp(a, b, t) (t = 0: flat; blend: K instances) */
+
+/* Polygons of more vertices than the sweep maths takes (SWEEP_MAX_VERTICES in sweep.glsl)
+ * are drawn flat per sample, as in discrete mode. */
+#define GPU_SWEEP_MAX_VERTICES 64
+
+/* Float tolerance of a zero area: an area at most this times the squared size of its polygon
+ * is a focus (a point or a segment), whose flux is splatted into the pixel holding the mean of
+ * its vertices so that no energy is lost (the rule of src/gpu/sweep.h). */
+#define GPU_SINGULAR_REL 1e-5
+
+#ifdef VULKAN
+#define GPU_STRUCT_BEGIN(name) struct name {
+#define GPU_STRUCT_END(name) };
+#define GPU_VEC4(x) vec4 x
+#define GPU_VEC3(x) vec3 x
+#define GPU_VEC2(x) vec2 x
+#define GPU_UINT(x) uint x
+#define GPU_FLOAT(x) float x
+#else
+#include <stdint.h>
+#define GPU_STRUCT_BEGIN(name) typedef struct name {
+#define GPU_STRUCT_END(name) } name;
+#define GPU_VEC4(x) float x[4]
+#define GPU_VEC3(x) float x[3]
+#define GPU_VEC2(x) float x[2]
+#define GPU_UINT(x) uint32_t x
+#define GPU_FLOAT(x) float x
+#endif
+
+/* One vertex ray of a batch: sample s, vertex i of the batch's matched polygons. */
+GPU_STRUCT_BEGIN(gpu_vertex)
+    GPU_VEC3(origin);      /* on the exit face, relative to the anchor */
+    GPU_UINT(batch);       /* index into the batch array */
+GPU_STRUCT_END(gpu_vertex)
+
+/* One exit beam (one sample of a batch). */
+GPU_STRUCT_BEGIN(gpu_beam)
+    GPU_VEC4(colour);      /* rgb: the sample's colour per unit luminous flux; a: flux Φ */
+    GPU_VEC4(dir);         /* xyz: unit direction of travel */
+GPU_STRUCT_END(gpu_beam)
+
+/* A run of S consecutive samples with matched V-vertex polygons, all reaching the plane. */
+GPU_STRUCT_BEGIN(gpu_batch)
+    GPU_UINT(vertex_first); /* gpu_vertex index of sample 0, vertex 0; sample s at + s·V */
+    GPU_UINT(vertex_count); /* V */
+    GPU_UINT(sample_count); /* S */
+    GPU_UINT(beam_first);   /* gpu_beam index of sample 0 */
+    GPU_UINT(plane_first);  /* plane slot 0 (the virtual black start); sample s in slot s + 1 */
+    GPU_UINT(sweep_first);  /* first draw record */
+    GPU_UINT(sweep_count);
+    GPU_UINT(hull_first);   /* record j's hull at hull_first + j · max(2V, 4) */
+GPU_STRUCT_END(gpu_batch)
+
+/* One draw: a sweep between polygons a and b, or a flat polygon. The fragment deposits
+ *   HULL: c_a (w_a i0 + f_a) + c_b (w_b i1 + f_b),  (i0, i1) = sweep_coverage (when w ≠ 0)
+ *   POLY: c_a w_a (1 − t) + c_b w_b t               over polygon lerp(a, b, t)
+ * where c is colour.rgb, w is colour.w and f = spread. */
+GPU_STRUCT_BEGIN(gpu_sweep)
+    GPU_VEC4(colour_a);    /* rgb: sample a's colour per unit luminous flux; w: its weight */
+    GPU_VEC4(colour_b);
+    GPU_VEC2(origin);      /* per-sweep origin subtracted before the coverage maths */
+    GPU_VEC2(spread);      /* irradiance spread evenly over the hull (singular sides) */
+    GPU_UINT(poly_a);      /* plane vertex index of polygon a's vertex 0 */
+    GPU_UINT(poly_b);
+    GPU_UINT(vertex_count);
+    GPU_UINT(kind);        /* GPU_SWEEP_* */
+    GPU_UINT(hull_first);
+    GPU_UINT(hull_count);
+    GPU_UINT(reserved0);
+    GPU_UINT(reserved1);
+GPU_STRUCT_END(gpu_sweep)
+
+/* Push constants shared by every stage (≤ 128 bytes, the guaranteed minimum). */
+GPU_STRUCT_BEGIN(gpu_push)
+    GPU_VEC4(plane_normal); /* xyz: unit normal; w: plane offset n·x relative to the anchor */
+    GPU_VEC4(plane_u);      /* xyz: first in-plane axis (image columns) */
+    GPU_VEC4(plane_v);      /* xyz: second in-plane axis (image rows, top row first) */
+    GPU_VEC4(extent);       /* x0, z0, x1, z1 in plane coordinates relative to the anchor */
+    GPU_VEC4(direct);       /* rgb: direct irradiance × light colour outside the shadow */
+    GPU_UINT(vertex_count); /* gpu_vertex records */
+    GPU_UINT(batch_count);
+    GPU_UINT(sweep_count);
+    GPU_UINT(mode);         /* GPU_MODE_* */
+    GPU_UINT(blend_k);      /* K for blend mode */
+    GPU_UINT(width);
+    GPU_UINT(height);
+    GPU_UINT(shadow_count); /* vertices of the shadow polygon, 0 = no shadow */
+GPU_STRUCT_END(gpu_push)
+
+#ifndef VULKAN
+_Static_assert(sizeof(gpu_vertex) == 16, "gpu_vertex must match std430");
+_Static_assert(sizeof(gpu_beam) == 32, "gpu_beam must match std430");
+_Static_assert(sizeof(gpu_batch) == 32, "gpu_batch must match std430");
+_Static_assert(sizeof(gpu_sweep) == 80, "gpu_sweep must match std430");
+_Static_assert(sizeof(gpu_push) == 112, "gpu_push must match std430");
+#endif
+
+#endif

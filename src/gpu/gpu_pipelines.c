@@ -1,0 +1,261 @@
+/* The renderer's descriptor set, pipeline layout and pipelines. The SPIR-V is embedded at
+ * build time (shaders/meson.build). */
+#include <stdint.h>
+
+#include "gpu/gpu_internal.h"
+
+#include "caustic.frag.h"
+#include "caustic.vert.h"
+#include "direct.frag.h"
+#include "direct.vert.h"
+#include "fill.frag.h"
+#include "project.comp.h"
+#include "sweeps.comp.h"
+
+#define ALL_STAGES \
+    (VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT)
+
+static cx_status create_set_layout(const vk_context *ctx, gpu_pipelines *p, cx_diag *d)
+{
+    VkDescriptorSetLayoutBinding bindings[GPU_BINDING_COUNT];
+    for (uint32_t k = 0; k < GPU_BINDING_COUNT; k++)
+        bindings[k] = (VkDescriptorSetLayoutBinding){.binding = k,
+                                                     .descriptorType =
+                                                         VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                                     .descriptorCount = 1,
+                                                     .stageFlags = ALL_STAGES};
+    VkDescriptorSetLayoutCreateInfo info = {
+        .sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
+        .bindingCount = GPU_BINDING_COUNT,
+        .pBindings = bindings};
+    if (vk_check(vkCreateDescriptorSetLayout(ctx->device, &info, NULL, &p->set_layout),
+                 "vkCreateDescriptorSetLayout", d) != CX_OK)
+        return d->status;
+    VkPushConstantRange push = {.stageFlags = ALL_STAGES, .size = sizeof(gpu_push)};
+    VkPipelineLayoutCreateInfo layout = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
+                                         .setLayoutCount = 1,
+                                         .pSetLayouts = &p->set_layout,
+                                         .pushConstantRangeCount = 1,
+                                         .pPushConstantRanges = &push};
+    return vk_check(vkCreatePipelineLayout(ctx->device, &layout, NULL, &p->layout),
+                    "vkCreatePipelineLayout", d);
+}
+
+static cx_status create_set(const vk_context *ctx, gpu_pipelines *p, cx_diag *d)
+{
+    VkDescriptorPoolSize size = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, GPU_BINDING_COUNT};
+    VkDescriptorPoolCreateInfo pool = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
+                                       .maxSets = 1,
+                                       .poolSizeCount = 1,
+                                       .pPoolSizes = &size};
+    if (vk_check(vkCreateDescriptorPool(ctx->device, &pool, NULL, &p->pool),
+                 "vkCreateDescriptorPool", d) != CX_OK)
+        return d->status;
+    VkDescriptorSetAllocateInfo alloc = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
+                                         .descriptorPool = p->pool,
+                                         .descriptorSetCount = 1,
+                                         .pSetLayouts = &p->set_layout};
+    return vk_check(vkAllocateDescriptorSets(ctx->device, &alloc, &p->set),
+                    "vkAllocateDescriptorSets", d);
+}
+
+static cx_status create_module(const vk_context *ctx, const uint32_t *code, size_t size_bytes,
+                               const char *name, VkShaderModule *module, cx_diag *d)
+{
+    VkShaderModuleCreateInfo info = {.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
+                                     .codeSize = size_bytes,
+                                     .pCode = code};
+    if (vk_check(vkCreateShaderModule(ctx->device, &info, NULL, module), "vkCreateShaderModule",
+                 d) != CX_OK)
+        return d->status;
+    vk_set_name(ctx, VK_OBJECT_TYPE_SHADER_MODULE, (uint64_t)*module, name);
+    return CX_OK;
+}
+
+static cx_status create_compute(const vk_context *ctx, gpu_pipelines *p, const uint32_t *code,
+                                size_t size_bytes, const char *name, VkPipeline *pipeline,
+                                cx_diag *d)
+{
+    VkShaderModule module = VK_NULL_HANDLE;
+    if (create_module(ctx, code, size_bytes, name, &module, d) != CX_OK)
+        return d->status;
+    VkComputePipelineCreateInfo info = {
+        .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
+        .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                  .stage = VK_SHADER_STAGE_COMPUTE_BIT,
+                  .module = module,
+                  .pName = "main"},
+        .layout = p->layout};
+    cx_status s = vk_check(vkCreateComputePipelines(ctx->device, VK_NULL_HANDLE, 1, &info, NULL,
+                                                    pipeline),
+                           "vkCreateComputePipelines", d);
+    vkDestroyShaderModule(ctx->device, module, NULL);
+    if (s == CX_OK)
+        vk_set_name(ctx, VK_OBJECT_TYPE_PIPELINE, (uint64_t)*pipeline, name);
+    return s;
+}
+
+/* Fixed-function state of every graphics pipeline: triangle lists, no culling (polygons of
+ * either orientation), additive blending into the float target, dynamic viewport. */
+static VkPipeline build_graphics(const vk_context *ctx, const gpu_pipelines *p,
+                                 const VkPipelineShaderStageCreateInfo stages[2], VkResult *r)
+{
+    VkPipelineMultisampleStateCreateInfo multisample = {
+        .sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+        .rasterizationSamples = p->samples};
+    VkPipelineVertexInputStateCreateInfo input = {
+        .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo assembly = {
+        .sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
+        .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
+    VkPipelineViewportStateCreateInfo viewport = {
+        .sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+        .viewportCount = 1,
+        .scissorCount = 1};
+    VkPipelineRasterizationStateCreateInfo raster = {
+        .sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+        .polygonMode = VK_POLYGON_MODE_FILL,
+        .cullMode = VK_CULL_MODE_NONE,
+        .lineWidth = 1.0f};
+    VkPipelineColorBlendAttachmentState add = {
+        .blendEnable = VK_TRUE,
+        .srcColorBlendFactor = VK_BLEND_FACTOR_ONE,
+        .dstColorBlendFactor = VK_BLEND_FACTOR_ONE,
+        .colorBlendOp = VK_BLEND_OP_ADD,
+        .srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE,
+        .dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE,
+        .alphaBlendOp = VK_BLEND_OP_ADD,
+        .colorWriteMask = 0xf};
+    VkPipelineColorBlendStateCreateInfo blend = {
+        .sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+        .attachmentCount = 1,
+        .pAttachments = &add};
+    VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dynamic = {
+        .sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+        .dynamicStateCount = 2,
+        .pDynamicStates = dynamic_states};
+    VkFormat format = GPU_TARGET_FORMAT;
+    VkPipelineRenderingCreateInfo rendering = {
+        .sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
+        .colorAttachmentCount = 1,
+        .pColorAttachmentFormats = &format};
+    VkGraphicsPipelineCreateInfo info = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
+                                         .pNext = &rendering,
+                                         .stageCount = 2,
+                                         .pStages = stages,
+                                         .pVertexInputState = &input,
+                                         .pInputAssemblyState = &assembly,
+                                         .pViewportState = &viewport,
+                                         .pRasterizationState = &raster,
+                                         .pMultisampleState = &multisample,
+                                         .pColorBlendState = &blend,
+                                         .pDynamicState = &dynamic,
+                                         .layout = p->layout};
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    *r = vkCreateGraphicsPipelines(ctx->device, VK_NULL_HANDLE, 1, &info, NULL, &pipeline);
+    return pipeline;
+}
+
+typedef struct shader_code {
+    const uint32_t *code;
+    size_t size_bytes;
+} shader_code;
+
+static cx_status create_graphics(const vk_context *ctx, gpu_pipelines *p, shader_code vert,
+                                 shader_code frag, const char *name, VkPipeline *pipeline,
+                                 cx_diag *d)
+{
+    VkShaderModule modules[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+    cx_status s = create_module(ctx, vert.code, vert.size_bytes, name, &modules[0], d);
+    if (s == CX_OK)
+        s = create_module(ctx, frag.code, frag.size_bytes, name, &modules[1], d);
+    if (s == CX_OK) {
+        VkPipelineShaderStageCreateInfo stages[2] = {
+            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+             .stage = VK_SHADER_STAGE_VERTEX_BIT,
+             .module = modules[0],
+             .pName = "main"},
+            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+             .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
+             .module = modules[1],
+             .pName = "main"}};
+        VkResult r;
+        *pipeline = build_graphics(ctx, p, stages, &r);
+        s = vk_check(r, "vkCreateGraphicsPipelines", d);
+    }
+    for (int k = 0; k < 2; k++)
+        if (modules[k])
+            vkDestroyShaderModule(ctx->device, modules[k], NULL);
+    if (s == CX_OK)
+        vk_set_name(ctx, VK_OBJECT_TYPE_PIPELINE, (uint64_t)*pipeline, name);
+    return s;
+}
+
+#define CODE(array) ((shader_code){array, sizeof array})
+
+VkSampleCountFlagBits gpu_target_samples(const vk_context *ctx)
+{
+    VkImageFormatProperties props;
+    VkResult r = vkGetPhysicalDeviceImageFormatProperties(
+        ctx->physical, GPU_TARGET_FORMAT, VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL,
+        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, 0, &props);
+    bool ok = r == VK_SUCCESS && (props.sampleCounts & GPU_TARGET_SAMPLES) &&
+              (ctx->properties.limits.framebufferColorSampleCounts & GPU_TARGET_SAMPLES) &&
+              ctx->sample_rate_shading;
+    return ok ? GPU_TARGET_SAMPLES : VK_SAMPLE_COUNT_1_BIT;
+}
+
+cx_status gpu_pipelines_create(const vk_context *ctx, VkSampleCountFlagBits samples,
+                               gpu_pipelines *p, cx_diag *d)
+{
+    *p = (gpu_pipelines){.samples = samples};
+    if (create_set_layout(ctx, p, d) != CX_OK || create_set(ctx, p, d) != CX_OK ||
+        create_compute(ctx, p, project_comp_spv, sizeof project_comp_spv, "project.comp",
+                       &p->project, d) != CX_OK ||
+        create_compute(ctx, p, sweeps_comp_spv, sizeof sweeps_comp_spv, "sweeps.comp",
+                       &p->sweeps, d) != CX_OK ||
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), "caustic",
+                        &p->caustic, d) != CX_OK ||
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(fill_frag_spv), "fill", &p->fill,
+                        d) != CX_OK ||
+        create_graphics(ctx, p, CODE(direct_vert_spv), CODE(direct_frag_spv), "direct",
+                        &p->direct, d) != CX_OK) {
+        gpu_pipelines_destroy(ctx, p);
+        return d->status;
+    }
+    return CX_OK;
+}
+
+void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p)
+{
+    if (ctx->device) {
+        VkPipeline pipelines[] = {p->direct, p->fill, p->caustic, p->sweeps, p->project};
+        for (size_t k = 0; k < sizeof pipelines / sizeof pipelines[0]; k++)
+            if (pipelines[k])
+                vkDestroyPipeline(ctx->device, pipelines[k], NULL);
+        if (p->pool)
+            vkDestroyDescriptorPool(ctx->device, p->pool, NULL); /* frees the set */
+        if (p->layout)
+            vkDestroyPipelineLayout(ctx->device, p->layout, NULL);
+        if (p->set_layout)
+            vkDestroyDescriptorSetLayout(ctx->device, p->set_layout, NULL);
+    }
+    *p = (gpu_pipelines){0};
+}
+
+void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer *buffers)
+{
+    VkDescriptorBufferInfo infos[GPU_BINDING_COUNT];
+    VkWriteDescriptorSet writes[GPU_BINDING_COUNT];
+    for (uint32_t k = 0; k < GPU_BINDING_COUNT; k++) {
+        infos[k] = (VkDescriptorBufferInfo){buffers[k], 0, VK_WHOLE_SIZE};
+        writes[k] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
+                                           .dstSet = p->set,
+                                           .dstBinding = k,
+                                           .descriptorCount = 1,
+                                           .descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                           .pBufferInfo = &infos[k]};
+    }
+    vkUpdateDescriptorSets(ctx->device, GPU_BINDING_COUNT, writes, 0, NULL);
+}

@@ -1,0 +1,180 @@
+/* The image writers, read back by independent parsers written from the format definitions:
+ * PFM (rows bottom to top, little-endian, scale −1), OpenEXR (magic, version, header
+ * attributes, offset table, B/G/R float scanlines), and PNG through stb_image with the sRGB
+ * transfer function's closed form. */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <stb/stb_image.h>
+
+#include "io/image.h"
+#include "tests/check.h"
+
+#define W 5
+#define H 3
+
+static float value(int x, int y, int c) { return 0.1f * (float)x + 10.0f * (float)y + 100.0f * (float)c; }
+
+static void make_image(float *rgb)
+{
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++)
+            for (int c = 0; c < 3; c++)
+                rgb[(y * W + x) * 3 + c] = value(x, y, c);
+}
+
+static unsigned char *slurp(const char *path, long *size)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    *size = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    unsigned char *buf = malloc((size_t)*size);
+    if (buf && fread(buf, 1, (size_t)*size, f) != (size_t)*size) {
+        free(buf);
+        buf = NULL;
+    }
+    fclose(f);
+    return buf;
+}
+
+static uint32_t le32(const unsigned char *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static float lef(const unsigned char *p)
+{
+    uint32_t u = le32(p);
+    float f;
+    memcpy(&f, &u, 4);
+    return f;
+}
+
+static void test_pfm(const char *path, const float *rgb)
+{
+    cx_diag d = {0};
+    CHECK(io_write_pfm(path, W, H, rgb, &d) == CX_OK);
+    long size = 0;
+    unsigned char *buf = slurp(path, &size);
+    CHECK(buf != NULL);
+    if (!buf)
+        return;
+    int w = 0, h = 0, n = 0;
+    double scale = 0;
+    CHECK(sscanf((const char *)buf, "PF\n%d %d\n%lf\n%n", &w, &h, &scale, &n) == 3);
+    CHECK(w == W && h == H && scale < 0); /* negative scale: little-endian */
+    CHECK(size == n + W * H * 12);
+    for (int row = 0; row < H && size == n + W * H * 12; row++) /* first row stored = bottom */
+        for (int x = 0; x < W; x++)
+            for (int c = 0; c < 3; c++)
+                CHECK(lef(buf + n + ((row * W + x) * 3 + c) * 4) == value(x, H - 1 - row, c));
+    free(buf);
+}
+
+/* Finds attribute `name` in the EXR header; returns its value pointer and size. */
+static const unsigned char *exr_attribute(const unsigned char *buf, long size, const char *name,
+                                          const char *type, uint32_t *value_size, long *end)
+{
+    long p = 8;
+    const unsigned char *found = NULL;
+    while (p < size && buf[p] != 0) {
+        const char *n = (const char *)buf + p;
+        p += (long)strlen(n) + 1;
+        const char *t = (const char *)buf + p;
+        p += (long)strlen(t) + 1;
+        uint32_t s = le32(buf + p);
+        p += 4;
+        if (strcmp(n, name) == 0 && strcmp(t, type) == 0) {
+            found = buf + p;
+            *value_size = s;
+        }
+        p += s;
+    }
+    *end = p + 1;
+    return found;
+}
+
+static void test_exr(const char *path, const float *rgb)
+{
+    cx_diag d = {0};
+    CHECK(io_write_exr(path, W, H, rgb, &d) == CX_OK);
+    long size = 0, header_end = 0;
+    unsigned char *buf = slurp(path, &size);
+    CHECK(buf != NULL && size > 8);
+    if (!buf)
+        return;
+    CHECK(le32(buf) == 20000630u && le32(buf + 4) == 2u);
+    uint32_t s = 0;
+    const unsigned char *ch = exr_attribute(buf, size, "channels", "chlist", &s, &header_end);
+    CHECK(ch && s == 55 && ch[0] == 'B' && ch[18] == 'G' && ch[36] == 'R' && le32(ch + 2) == 2);
+    const unsigned char *dw = exr_attribute(buf, size, "dataWindow", "box2i", &s, &header_end);
+    CHECK(dw && le32(dw + 8) == W - 1 && le32(dw + 12) == H - 1);
+    const unsigned char *comp = exr_attribute(buf, size, "compression", "compression", &s,
+                                              &header_end);
+    CHECK(comp && comp[0] == 0);
+    CHECK(exr_attribute(buf, size, "lineOrder", "lineOrder", &s, &header_end) != NULL);
+    for (int y = 0; y < H; y++) {
+        long off = (long)le32(buf + header_end + 8 * y); /* offsets < 4 GiB here */
+        CHECK(off + 8 + W * 12 <= size);
+        if (off + 8 + W * 12 > size)
+            break;
+        CHECK((int)le32(buf + off) == y && le32(buf + off + 4) == W * 12);
+        for (int c = 0; c < 3; c++) /* B, G, R planes */
+            for (int x = 0; x < W; x++)
+                CHECK(lef(buf + off + 8 + (c * W + x) * 4) == value(x, y, 2 - c));
+    }
+    free(buf);
+}
+
+static void test_png(const char *path)
+{
+    float rgb[W * H * 3];
+    for (int k = 0; k < W * H * 3; k++)
+        rgb[k] = (float)k / (W * H * 3 - 1); /* 0 .. 1 */
+    rgb[0] = NAN; /* written as black */
+    cx_diag d = {0};
+    io_tonemap tm = {.exposure_ev = 1.0}; /* × 2 */
+    CHECK(io_write_png(path, W, H, rgb, &tm, &d) == CX_OK);
+    int w, h, n;
+    unsigned char *px = stbi_load(path, &w, &h, &n, 3);
+    CHECK(px && w == W && h == H);
+    for (int k = 0; px && k < W * H * 3; k++) {
+        double v = k == 0 ? 0.0 : fmin(2.0 * rgb[k], 1.0);
+        double srgb = v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055;
+        CHECK(abs((int)px[k] - (int)lround(255 * srgb)) <= 1);
+    }
+    stbi_image_free(px);
+    /* auto exposure: the median of the non-zero luminances maps to mid grey; a flat image's
+     * white point is then 1 (the roll-off never darkens below its input's range) */
+    io_tonemap a = {.auto_exposure = true};
+    float grey[W * H * 3];
+    for (int k = 0; k < W * H * 3; k++)
+        grey[k] = 4.0f;
+    double white;
+    CHECK_REL(io_tonemap_scale(W, H, grey, &a, &white), IO_AUTO_MID_GREY / 4.0, 1e-12);
+    CHECK(white == 1.0);
+    /* manual exposure has no roll-off */
+    CHECK(io_tonemap_scale(W, H, grey, &tm, &white) == 2.0 && isinf(white));
+}
+
+int main(int argc, char **argv)
+{
+    const char *dir = argc > 1 ? argv[1] : ".";
+    char pfm[1024], exr[1024], png[1024];
+    snprintf(pfm, sizeof pfm, "%s/test_image.pfm", dir);
+    snprintf(exr, sizeof exr, "%s/test_image.exr", dir);
+    snprintf(png, sizeof png, "%s/test_image.png", dir);
+    float rgb[W * H * 3];
+    make_image(rgb);
+    test_pfm(pfm, rgb);
+    test_exr(exr, rgb);
+    test_png(png);
+    cx_diag d = {0};
+    CHECK(io_write_pfm("/nonexistent-dir/x.pfm", W, H, rgb, &d) == CX_RUNTIME);
+    return check_finish();
+}

@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""`caustics render` on the shipped models, with validation on (CAUSTICS_VALIDATION=1).
+
+Energy: with the direct light off, the image's luminous flux (Σ Y · pixel area, from --stats)
+must match the traced flux of the beams inside the rendered extent: between
+extent_flux · (1 − tol) and (extent_flux + partial_flux) · (1 + tol), for analytic, discrete
+and blend:8 at the default 528×491. tol is 0.5 %, except where features of about a pixel make
+the 4-sample-per-pixel estimate coarser (the prism's few-pixel-wide strips, the brilliant's
+pixel-sized facets): 1.5 %. The images must be finite (nonfinite_pixels = 0), the PNG, PFM
+and EXR files must exist with their magic numbers, and bad sizes exit 2 with one line.
+
+usage: test_render_models.py CAUSTICS MODELS_DIR OUT_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+
+caustics, models, out = sys.argv[1:4]
+passed = failed = 0
+TOLERANCE = {"slab": 0.005, "prism": 0.015, "brilliant": 0.015}
+
+
+def check(cond, what):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL:", what, file=sys.stderr)
+
+
+def render(*args):
+    env = dict(os.environ, CAUSTICS_VALIDATION="1")
+    return subprocess.run([caustics, "render", *args], capture_output=True, text=True,
+                          timeout=300, env=env)
+
+
+for model, tol in TOLERANCE.items():
+    for mode in ("analytic", "discrete", "blend:8"):
+        stats = os.path.join(out, f"render_{model}_{mode.replace(':', '')}.json")
+        p = render(os.path.join(models, model + ".gltf"), "--direct", "off", "--integrate",
+                   mode, "--stats", stats)
+        check(p.returncode == 0, f"{model} {mode}: exit {p.returncode}: {p.stderr.strip()}")
+        if p.returncode != 0:
+            continue
+        s = json.load(open(stats))
+        lo = s["extent_flux"] * (1 - tol)
+        hi = (s["extent_flux"] + s["partial_flux"]) * (1 + tol)
+        print(f"{model:9s} {mode:8s} image_flux/extent_flux - 1 = "
+              f"{s['image_flux'] / s['extent_flux'] - 1:+.4f} (partial "
+              f"{s['partial_flux'] / s['extent_flux']:.4f}), gpu {s['gpu_ms']:.1f} ms")
+        check(s["extent_flux"] > 0.5 * s["plane_flux"], f"{model}: extent misses the caustic")
+        check(lo <= s["image_flux"] <= hi, f"{model} {mode}: image_flux {s['image_flux']} "
+              f"outside [{lo}, {hi}]")
+        check(s["nonfinite_pixels"] == 0, f"{model} {mode}: non-finite pixels")
+        check(s["mode"] == mode and s["width"] == 528 and s["height"] == 491, "stats fields")
+
+png, pfm, exr = (os.path.join(out, "render_prism." + e) for e in ("png", "pfm", "exr"))
+p = render(os.path.join(models, "prism.gltf"), "-o", png, "--pfm", pfm, "--exr", exr,
+           "--width", "64", "--height", "48")
+check(p.returncode == 0, f"prism images: exit {p.returncode}: {p.stderr.strip()}")
+for path, magic in ((png, b"\x89PNG"), (pfm, b"PF\n64 48\n"), (exr, b"\x76\x2f\x31\x01")):
+    check(os.path.exists(path) and open(path, "rb").read(len(magic)) == magic, path)
+for bad in (["--width", "0"], ["--height", "16385"], ["--integrate", "blend:0"],
+            ["--extent", "0,0,0,1"], ["--direct", "maybe"]):
+    p = render(os.path.join(models, "slab.gltf"), "-o", png, *bad)
+    check(p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, f"{bad}: {p.stderr}")
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
