@@ -90,11 +90,9 @@ case "${1:-}" in
     render)
         install_missing
         build_main
-        if build/caustics render -o brilliant.png --stats brilliant.json; then
-            echo "setup: wrote brilliant.png (stats in brilliant.json)"
-        else
-            build/caustics info
-        fi
+        # The caustic alone: in full sun it is a fraction of a per cent of the direct light.
+        build/caustics render --direct off -o brilliant.png --stats brilliant.json
+        echo "setup: wrote brilliant.png (stats in brilliant.json)"
         ;;
     test)
         install_missing

@@ -148,11 +148,14 @@ static void test_energy(gpu_renderer *r, const optics_samples *samples)
     gpu_integrate modes[3] = {GPU_INTEGRATE_ANALYTIC, GPU_INTEGRATE_DISCRETE, GPU_INTEGRATE_BLEND};
     const char *names[3] = {"analytic", "discrete", "blend:8"};
     for (int m = 0; m < 3; m++) {
+        /* an extent that covers every polygon and black end of the batches above */
         gpu_frame_desc f = {.scene = &sc, .trace = &s.tr, .samples = samples,
-                            .integrate = modes[m], .blend_k = 8, .direct_off = true};
+                            .integrate = modes[m], .blend_k = 8, .direct_off = true,
+                            .has_extent = true, .extent = {-3.0, -3.0, 3.0, 3.0}};
         gpu_image img = {0};
         gpu_frame_stats st;
         render(r, &f, &img, &st);
+        CHECK_REL(st.extent_flux, s.plane_flux, 1e-12);
         printf("%-9s image_flux %.6f plane_flux %.6f (rel %.2e), %ld draws\n", names[m],
                st.image_flux, s.plane_flux, st.image_flux / s.plane_flux - 1.0, st.draws);
         CHECK_REL(st.image_flux, s.plane_flux, 0.005);
