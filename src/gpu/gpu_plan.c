@@ -7,14 +7,6 @@
 
 #include "gpu/gpu_internal.h"
 
-void gpu_plane_basis(vec3 normal, vec3 *u, vec3 *v)
-{
-    vec3 n = vec3_normalize(normal);
-    vec3 axis = fabs(n.x) < 0.9 ? vec3_make(1, 0, 0) : vec3_make(0, 0, 1);
-    *u = vec3_normalize(vec3_madd(axis, n, -vec3_dot(axis, n)));
-    *v = vec3_cross(*u, n);
-}
-
 /* ---- which samples are drawn ----------------------------------------------------------- */
 
 static bool sample_ok(const trace_result *tr, const trace_batch *b, int s)
@@ -195,7 +187,7 @@ static void plan_geometry(const gpu_frame_desc *desc, gpu_plan *plan)
     const scene *s = desc->scene;
     plan->anchor = choose_anchor(s, desc->trace);
     plan->n = vec3_normalize(s->plane.normal);
-    gpu_plane_basis(plan->n, &plan->u, &plan->v);
+    scene_plane_basis(&s->plane, &plan->u, &plan->v);
     plan->plane_offset = s->plane.d - vec3_dot(plan->n, plan->anchor);
     plan->anchor_uv[0] = vec3_dot(plan->anchor, plan->u);
     plan->anchor_uv[1] = vec3_dot(plan->anchor, plan->v);

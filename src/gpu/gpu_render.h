@@ -17,10 +17,11 @@
  * additively, into an RGBA32F target, which is read back.
  *
  * Pixel (i, j), top row j = 0, is the plane point x = x0 + (i + ½)(x1 − x0)/W,
- * z = z0 + (j + ½)(z1 − z0)/H, in the plane coordinates of gpu_plane_basis. Each pixel is
- * point-sampled at its centre: image_flux = Σ Y · pixel area converges to the plane flux as the
- * pixels shrink against the caustic's polygons (within 0.5 % at the default size on the test
- * scenes). Values are irradiance (lux for a sun in lux) times the light's colour. */
+ * z = z0 + (j + ½)(z1 − z0)/H, in the plane coordinates of scene_plane_basis. The caustic is
+ * evaluated at the device's 4 standard sample positions per pixel (where it has them) and
+ * averaged; a polygon smaller than a pixel in both directions is deposited whole into the
+ * pixel holding its centre. image_flux = Σ Y · pixel area converges to the plane flux as the
+ * pixels shrink against the caustic's polygons. Values are irradiance (lux for a sun in lux) times the light's colour. */
 #ifndef CAUSTICS_GPU_RENDER_H
 #define CAUSTICS_GPU_RENDER_H
 
@@ -97,9 +98,5 @@ void gpu_renderer_destroy(gpu_renderer *r);
 cx_status gpu_render_frame(gpu_renderer *r, const gpu_frame_desc *desc, gpu_image *out,
                            gpu_frame_stats *stats, cx_diag *d);
 void gpu_image_free(gpu_image *img);
-
-/* The plane's in-plane axes: for normal +y, u = +x and v = +z; in general u is world x (or z
- * when x is nearly normal to the plane) made orthogonal to n, and v = u × n. */
-void gpu_plane_basis(vec3 normal, vec3 *u, vec3 *v);
 
 #endif
