@@ -1,12 +1,116 @@
-/* Placeholder until this benchmark lands; it fails loudly rather than pretending. */
+/* caustics bench trace: median CPU tracing time and beams per second for the default cases
+ * (N = 3 and 20 wavelength samples, depth 8 and 16), one core. Timings are printed only. */
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "cli/cli.h"
+#include "trace/trace.h"
+
+static int compare_doubles(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void print_help(void)
+{
+    printf("usage: caustics bench trace [SCENE] [OPTIONS]\n\n"
+           "Times the CPU beam tracer on SCENE (default: the round brilliant) for N = 3 and\n"
+           "20 wavelength samples at depth 8 and 16, and prints a table: beams, batches, the\n"
+           "median trace time over the runs and beams per second.\n\n"
+           "  --runs N             timed runs per case, 1..1000 (default 21)\n"
+           "%s",
+           cli_scene_options_help());
+}
+
+/* Median trace_ms over `runs` runs reusing one result, as the viewer does. */
+static cx_status time_case(const scene *s, const optics_ior_model *iors, int count, int depth,
+                           int runs, trace_result *r, double *median_ms, cx_diag *d)
+{
+    optics_samples sm;
+    int traced = trace_needs_dispersion(s, iors) ? count : 1;
+    if (optics_samples_init(&sm, &(optics_samples_desc){.count = traced}, d) != CX_OK)
+        return d->status;
+    double *ms = malloc(sizeof *ms * (size_t)runs);
+    trace_desc desc = {.scene = s, .samples = &sm, .ior = iors, .depth = depth};
+    cx_status st = ms ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
+    for (int i = 0; i < runs && st == CX_OK; i++) {
+        st = trace_run(&desc, r, d);
+        if (st == CX_OK)
+            ms[i] = r->stats.trace_ms;
+    }
+    if (st == CX_OK) {
+        qsort(ms, (size_t)runs, sizeof *ms, compare_doubles);
+        *median_ms = ms[runs / 2];
+    }
+    free(ms);
+    optics_samples_deinit(&sm);
+    return st;
+}
+
+static cx_status run_table(const cli_scene_opts *o, const scene *s, int runs, cx_diag *d)
+{
+    optics_ior_model *iors =
+        malloc(sizeof *iors * (size_t)(s->caster_count > 0 ? s->caster_count : 1));
+    if (!iors)
+        return diag_fail(d, CX_RUNTIME, "out of memory");
+    for (int c = 0; c < s->caster_count; c++)
+        iors[c] = cli_caster_ior(o, &s->casters[c]);
+    printf("scene: %s, %d runs per case, one core\n\n", s->path, runs);
+    printf("| samples | traced | depth |    beams | batches | median ms |   beams/s |\n");
+    printf("|--------:|-------:|------:|---------:|--------:|----------:|----------:|\n");
+    const int counts[2] = {3, 20}, depths[2] = {8, 16};
+    trace_result r = {0};
+    cx_status st = CX_OK;
+    for (int i = 0; i < 4 && st == CX_OK; i++) {
+        double ms = 0.0;
+        st = time_case(s, iors, counts[i / 2], depths[i % 2], runs, &r, &ms, d);
+        if (st == CX_OK)
+            printf("| %7d | %6d | %5d | %8ld | %7ld | %9.3f | %9.3g |\n", counts[i / 2],
+                   r.stats.traced_samples, depths[i % 2], r.stats.beams, r.stats.batches, ms,
+                   ms > 0.0 ? (double)r.stats.beams / (ms * 1e-3) : 0.0);
+    }
+    trace_result_free(&r);
+    free(iors);
+    return st;
+}
 
 int cli_bench_trace(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "caustics: this benchmark is not available in this build yet\n");
-    return 1;
+    cli_scene_opts o = {0};
+    cx_diag d = {0};
+    long runs = 21;
+    for (int i = 1; i < argc; i++) {
+        const char *v = NULL;
+        if (cli_is_help(argv[i])) {
+            print_help();
+            return 0;
+        }
+        int shared = cli_scene_option(&o, argc, argv, &i, &d);
+        if (shared < 0)
+            goto fail;
+        if (shared > 0)
+            continue;
+        if (strcmp(argv[i], "--runs") == 0) {
+            if (cli_option_value(argc, argv, &i, &v, &d) ||
+                cli_parse_int(v, 1, 1000, "--runs", &runs, &d))
+                goto fail;
+        } else if (argv[i][0] != '-' && !o.scene_path) {
+            o.scene_path = argv[i];
+        } else {
+            diag_fail(&d, CX_INPUT, "bench trace: unexpected argument '%s'", argv[i]);
+            goto fail;
+        }
+    }
+    scene s;
+    if (cli_load_scene(&o, &s, &d) != CX_OK)
+        goto fail;
+    run_table(&o, &s, (int)runs, &d);
+    scene_free(&s);
+    if (d.status == CX_OK)
+        return 0;
+fail:
+    diag_print(&d);
+    return d.status;
 }

@@ -9,7 +9,15 @@
  *
  * trace_run may be called again on the same result to reuse its storage (the viewer does,
  * every time the light moves). Fluxes are luminous: the light's spectrum weighted by ȳ,
- * in the light's units × m² (lux · m² = lumen for a directional light). */
+ * in the light's units × m² (lux · m² = lumen for a directional light).
+ *
+ * What is exact and what is not: for a directional light and convex casters the beams are
+ * parallel and their footprints, Fresnel splits (with Stokes polarisation) and Beer–Lambert
+ * integrals across each beam are exact, and incident = exit + absorbed + cut off to rounding.
+ * The per-wavelength attenuation is derived from the RGB attenuationColor (an approximation,
+ * see trace.c). The surrounding medium has n = 1; casters do not shadow each other.
+ * depth = the number of interactions inside a path (the entry refraction not counted); the
+ * external reflection at entry is an exit beam with the path "R<face>". */
 #ifndef CAUSTICS_TRACE_H
 #define CAUSTICS_TRACE_H
 
@@ -23,15 +31,20 @@
 
 #define TRACE_DEFAULT_DEPTH 8
 #define TRACE_DEFAULT_MIN_FLUX 1e-6
+#define TRACE_DEFAULT_MAX_BEAMS 1000000L /* about 1 GB of results at most */
+#define TRACE_MAX_DEPTH 1000
 
 typedef struct trace_desc {
     const scene *scene;
-    const optics_samples *samples;   /* wavelength samples, with their colour weights */
-    const optics_ior_model *ior;     /* per caster override; NULL = from the caster's material */
-    int depth;                       /* 0 → TRACE_DEFAULT_DEPTH: interactions inside per path */
-    double min_flux;                 /* 0 → default; < 0 → no cut-off. Relative to incident flux */
-    bool polarization_off;           /* true: unpolarised averages at every interface */
-    long max_beams;                  /* 0 → default; beams beyond are cut off and counted */
+    const optics_samples *samples; /* wavelength samples, with their colour weights */
+    const optics_ior_model *ior;   /* [caster_count] overrides; NULL = from the materials */
+    int depth;                     /* 0 → TRACE_DEFAULT_DEPTH: interactions inside per path */
+    double min_flux;               /* 0 → default; < 0 → no cut-off. Relative to incident
+                                      flux; applies to every beam, inside or exiting */
+    bool polarization_off;         /* true: unpolarised averages at every interface */
+    long max_beams;                /* 0 → default: the most exit beams kept; what would
+                                      come after is cut off (the tracer is depth first, so
+                                      a spent budget cuts later faces and samples) */
 } trace_desc;
 
 /* One event of a path: the face and what happened there. */
@@ -40,20 +53,22 @@ typedef struct trace_event {
     int32_t kind; /* 'T' refraction through, 'R' reflection at */
 } trace_event;
 
-/* An exit beam: a convex polygon on its exit face, leaving along dir. */
+/* An exit beam: a convex polygon on its exit face, counter-clockwise seen from outside the
+ * object, leaving along dir. optical_path is the geometric path length inside, averaged over
+ * the beam's cross-section (0 for an external reflection). */
 typedef struct trace_beam {
-    int32_t sample;        /* wavelength sample index */
+    int32_t sample; /* wavelength sample index */
     int32_t caster;
-    int32_t batch;         /* index into trace_result.batches */
-    int32_t vertex_first;  /* into trace_result.vertices */
+    int32_t batch;        /* index into trace_result.batches */
+    int32_t vertex_first; /* into trace_result.vertices */
     int32_t vertex_count;
-    int32_t event_first;   /* into trace_result.events: the path signature */
+    int32_t event_first; /* into trace_result.events: the path signature */
     int32_t event_count;
     bool reaches_plane;
-    vec3 dir;              /* unit, world space */
-    double flux;           /* luminous flux carried */
-    double stokes[4];      /* S0 = flux */
-    double optical_path;   /* length travelled inside, world units */
+    vec3 dir;            /* unit, world space */
+    double flux;         /* luminous flux carried */
+    double stokes[4];    /* S0 = flux */
+    double optical_path; /* length travelled inside, world units */
 } trace_beam;
 
 /* A batch: exit beams with one path signature in consecutive samples sample_first ..
@@ -64,29 +79,38 @@ typedef struct trace_beam {
 typedef struct trace_batch {
     int32_t sample_first;
     int32_t sample_count;
-    int32_t vertex_count;  /* per sample, after matching */
-    int32_t vertex_first;  /* into trace_result.batch_vertices */
-    int32_t beam_first;    /* beams of the batch are beams[beam_first + s], s < sample_count */
-    bool blend_convex;     /* every Minkowski blend between neighbours is convex */
+    int32_t vertex_count; /* per sample, after matching */
+    int32_t vertex_first; /* into trace_result.batch_vertices */
+    int32_t beam_first;   /* beams of the batch are beams[beam_first + s], s < sample_count */
+    bool blend_convex;    /* every blend between neighbours is convex, checked on the
+                             receiving plane (or the exit face when a beam misses it) */
 } trace_batch;
 
 typedef struct trace_stats {
-    double incident_flux;  /* intercepted by the casters' silhouettes, before any reflection */
-    double exit_flux;      /* Σ exit beam flux (external reflections included) */
-    double plane_flux;     /* the part of exit_flux whose beams reach the plane */
-    double absorbed_flux;  /* Beer–Lambert inside */
-    double cutoff_flux;    /* depth, min-flux and beam-budget cut-offs */
+    double incident_flux; /* intercepted by the casters' silhouettes, before any reflection */
+    double exit_flux;     /* Σ exit beam flux (external reflections included) */
+    double plane_flux;    /* the part of exit_flux whose beams reach the plane */
+    double absorbed_flux; /* Beer–Lambert inside */
+    double cutoff_flux;   /* depth, min-flux, beam-budget and sliver cut-offs */
     long beams, batches;
     long cut_by_depth, cut_by_flux, cut_by_budget;
-    int traced_samples;    /* 1 when the material has no dispersion, whatever N was asked */
+    int traced_samples; /* 1 when the material has no dispersion, whatever N was asked */
     double trace_ms;
+    long cut_by_sliver;    /* pieces too thin to trace (area ≤ 1e-15 of their parent's) */
+    long missed_plane;     /* exit beams that do not reach the plane */
+    long blend_nonconvex;  /* neighbouring pairs in batches whose blends are not all convex */
+    long batch_splits;     /* runs split because neighbours' edge orders could not be matched */
+    double energy_error;   /* |incident − exit − absorbed − cutoff| / incident */
+    long flood_fallbacks;  /* beams whose pieces needed a clip by every face (see trace_beam.c) */
+    double uncovered_flux; /* part of cutoff_flux: beam parts no face receives (cracks between
+                              faces planar only to float precision; rounding of the coverage) */
 } trace_stats;
 
 typedef struct trace_result {
     int beam_count, beam_capacity;
-    trace_beam *beams;     /* grouped by batch, in sample order inside a batch */
+    trace_beam *beams; /* grouped by batch, in sample order inside a batch */
     int vertex_count, vertex_capacity;
-    vec3 *vertices;        /* beams' own polygons, world space */
+    vec3 *vertices; /* beams' own polygons, world space */
     int event_count, event_capacity;
     trace_event *events;
     int batch_count, batch_capacity;
@@ -97,7 +121,13 @@ typedef struct trace_result {
     struct trace_scratch *scratch; /* reused between runs */
 } trace_result;
 
+/* Traces every caster (convex, closed) under the scene's light (directional only: point and
+ * spot lights fail with CX_INPUT). Casters are traced independently of each other. */
 cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d);
+/* True when some caster's result depends on the wavelength: n(λ) not constant (iors: the
+ * [caster_count] models, NULL = from the materials), or a coloured volume attenuation.
+ * When false, one wavelength sample carrying the whole spectrum is exact. */
+bool trace_needs_dispersion(const scene *s, const optics_ior_model *iors);
 void trace_result_free(trace_result *r);
 /* Writes a path signature such as "T3 R5 T2" into buf; returns buf. */
 const char *trace_path_string(const trace_result *r, const trace_beam *b, char *buf, int size);

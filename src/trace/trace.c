@@ -1,0 +1,372 @@
+/* The exact polygon beam tracer for convex casters under a directional light (DESIGN §4):
+ * the run. It checks the input, derives n(λ) and κ(λ) per caster and sample, hands every
+ * lit face to trace_beam.c, and totals the energy.
+ *
+ * Energy: every beam's flux is handed on whole (to its pieces, by their exact Beer–Lambert
+ * cross-section integrals, normalised to sum to the parent's flux; to the Fresnel split,
+ * T = flux − R) or counted where it stops (exit, absorbed, slivers, depth, flux and budget
+ * cut-offs, rounding of the coverage), with compensated sums, so incident = exit + absorbed
+ * + cut off to rounding of the totals. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "trace/trace_internal.h"
+
+/* ---- geometry and materials ---------------------------------------------------------- */
+
+static double face_area(const scene_polyhedron *p, int f)
+{
+    const int *idx = p->face_vertices + p->face_first[f];
+    vec3 v0 = p->vertices[idx[0]], sum = {0, 0, 0};
+    for (int i = 1; i + 1 < p->face_vertex_count[f]; i++)
+        sum = vec3_add(sum, vec3_cross(vec3_sub(p->vertices[idx[i]], v0),
+                                       vec3_sub(p->vertices[idx[i + 1]], v0)));
+    return 0.5 * fabs(vec3_dot(sum, p->face_planes[f].normal));
+}
+
+/* ---- materials -------------------------------------------------------------------------- */
+
+static optics_ior_model caster_ior(const trace_desc *desc, int c)
+{
+    if (desc->ior)
+        return desc->ior[c];
+    const scene_material *m = &desc->scene->casters[c].material;
+    return optics_make_khr_ior(m->ior, m->dispersion);
+}
+
+/* KHR_materials_volume: after a path x the transmittance is attenuationColor^(x / distance)
+ * per RGB channel, so κ_c = −ln(colour_c) / distance. Colours are clamped to [1e-30, 1]
+ * (no gain; black stays finite). Returns false when there is no attenuation. */
+static bool channel_kappas(const scene_material *m, double k[3])
+{
+    double dist = m->attenuation_distance;
+    if (!(dist > 0.0) || !isfinite(dist))
+        return false;
+    bool any = false;
+    for (int c = 0; c < 3; c++) {
+        double col = m->attenuation_color[c];
+        col = isfinite(col) ? fmin(fmax(col, 1e-30), 1.0) : 1.0;
+        k[c] = -log(col) / dist;
+        any = any || k[c] > 0.0;
+    }
+    return any;
+}
+
+/* κ at one wavelength. An approximation (RGB does not determine a spectrum): the channels'
+ * κ blended with the weights of the linear sRGB coordinates of monochromatic light at λ,
+ * negative lobes clamped to 0. A grey attenuation is exact: κ(λ) is its common κ. */
+static double attenuation_kappa(const scene_material *m, double lambda_nm)
+{
+    double k[3];
+    if (!channel_kappas(m, k))
+        return 0.0;
+    if (k[0] == k[1] && k[1] == k[2])
+        return k[0];
+    double xyz[3], rgb[3], w = 0.0, kappa = 0.0;
+    optics_cmf(lambda_nm, xyz);
+    optics_xyz_to_linear_srgb(xyz, rgb);
+    for (int c = 0; c < 3; c++) {
+        double wc = fmax(rgb[c], 0.0);
+        w += wc;
+        kappa += wc * k[c];
+    }
+    return w > 0.0 ? kappa / w : (k[0] + k[1] + k[2]) / 3.0;
+}
+
+bool trace_needs_dispersion(const scene *s, const optics_ior_model *iors)
+{
+    for (int c = 0; c < s->caster_count; c++) {
+        const scene_material *m = &s->casters[c].material;
+        optics_ior_model model = iors ? iors[c] : optics_make_khr_ior(m->ior, m->dispersion);
+        double k[3];
+        if (!optics_ior_is_constant(&model) ||
+            (channel_kappas(m, k) && !(k[0] == k[1] && k[1] == k[2])))
+            return true;
+    }
+    return false;
+}
+
+/* ---- the run ---------------------------------------------------------------------------- */
+
+static const scene_light *traced_light(const scene *s, scene_light *fallback)
+{
+    if (s->light_count > 0)
+        return &s->lights[0];
+    *fallback = scene_make_default_light();
+    return fallback;
+}
+
+/* Luminance of linear sRGB (Rec. 709 weights): the light colour's share of luminous flux. */
+static double rgb_luminance(const double c[3])
+{
+    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+}
+
+static cx_status check_caster(const trace_desc *desc, int c, cx_diag *d)
+{
+    const scene_caster *cs = &desc->scene->casters[c];
+    const scene_polyhedron *p = &cs->poly;
+    if (!p->closed || !p->convex)
+        return diag_fail(d, CX_INPUT,
+                         "trace: caster '%s' is %s; the exact trace_tracer handles closed "
+                         "convex casters only",
+                         cs->name, !p->closed ? "not closed" : "not convex");
+    if (p->face_count < 4 || p->vertex_count < 4)
+        return diag_fail(d, CX_INPUT, "trace: caster '%s' has no volume", cs->name);
+    for (int f = 0; f < p->face_count; f++)
+        if (p->face_vertex_count[f] < 3 || p->face_vertex_count[f] > TRACE_MAX_FACE_EDGES)
+            return diag_fail(d, CX_INPUT, "trace: caster '%s' face %d has %d vertices", cs->name, f,
+                             p->face_vertex_count[f]);
+    optics_ior_model m = caster_ior(desc, c);
+    for (int k = 0; k < desc->samples->count; k++) {
+        double n = optics_ior(&m, desc->samples->lambda_nm[k]);
+        if (!(n > 0.0) || !isfinite(n))
+            return diag_fail(d, CX_INPUT, "trace: caster '%s' has refractive index %g at %g nm",
+                             cs->name, n, desc->samples->lambda_nm[k]);
+    }
+    return CX_OK;
+}
+
+static cx_status check_desc(const trace_desc *desc, cx_diag *d)
+{
+    if (!desc || !desc->scene || !desc->samples || desc->samples->count < 1)
+        return diag_fail(d, CX_INPUT, "trace: no scene or no wavelength samples");
+    if (desc->depth < 0 || desc->depth > TRACE_MAX_DEPTH)
+        return diag_fail(d, CX_INPUT, "trace: depth %d is outside [1, %d]", desc->depth,
+                         TRACE_MAX_DEPTH);
+    if (!isfinite(desc->min_flux) || desc->max_beams < 0)
+        return diag_fail(d, CX_INPUT, "trace: bad min_flux or max_beams");
+    scene_light fallback;
+    const scene_light *l = traced_light(desc->scene, &fallback);
+    if (l->type != SCENE_LIGHT_DIRECTIONAL)
+        return diag_fail(d, CX_INPUT,
+                         "trace: light '%s' is a %s light; the exact trace_tracer handles "
+                         "directional lights only",
+                         l->name, l->type == SCENE_LIGHT_POINT ? "point" : "spot");
+    double len = vec3_length(l->direction), e = l->intensity * rgb_luminance(l->color);
+    if (!(len > 0.0) || !isfinite(len) || !(e >= 0.0) || !isfinite(e))
+        return diag_fail(d, CX_INPUT, "trace: light '%s' has no usable direction or intensity",
+                         l->name);
+    for (int c = 0; c < desc->scene->caster_count; c++)
+        if (check_caster(desc, c, d) != CX_OK)
+            return d->status;
+    return CX_OK;
+}
+
+/* A sphere around face f (vertex mean, farthest vertex): its projection bounds the face's. */
+static void face_circle(const scene_polyhedron *p, const vec3 *local, int f, vec3 *c, double *r)
+{
+    const int *idx = p->face_vertices + p->face_first[f];
+    int k = p->face_vertex_count[f];
+    vec3 sum = {0, 0, 0};
+    for (int j = 0; j < k; j++)
+        sum = vec3_add(sum, local[idx[j]]);
+    *c = vec3_scale(sum, 1.0 / k);
+    *r = 0.0;
+    for (int j = 0; j < k; j++)
+        *r = fmax(*r, vec3_length(vec3_sub(local[idx[j]], *c)));
+    *r *= 1.0 + 1e-12;
+}
+
+static int compare_edges(const void *a, const void *b)
+{
+    const trace_edge *x = a, *y = b;
+    if (x->lo != y->lo)
+        return x->lo < y->lo ? -1 : 1;
+    if (x->hi != y->hi)
+        return x->hi < y->hi ? -1 : 1;
+    return (x->slot > y->slot) - (x->slot < y->slot);
+}
+
+/* neighbour[slot] for every face edge: sorted by vertex pair, an edge meets its twin. */
+static bool build_neighbours(trace_tracer *tr)
+{
+    const scene_polyhedron *p = tr->poly;
+    trace_scratch *s = tr->s;
+    long slots = 0, edges = 0;
+    for (int f = 0; f < p->face_count; f++) {
+        long end = (long)p->face_first[f] + p->face_vertex_count[f];
+        slots = slots > end ? slots : end;
+        edges += p->face_vertex_count[f];
+    }
+    int cap_q = s->stamp_capacity; /* stamp and queue grow together */
+    if (!trace_grow((void **)&s->neighbour, &s->neighbour_capacity, slots, sizeof *s->neighbour) ||
+        !trace_grow((void **)&s->edges, &s->edge_capacity, edges, sizeof *s->edges) ||
+        !trace_grow((void **)&s->stamp, &s->stamp_capacity, p->face_count, sizeof *s->stamp) ||
+        !trace_grow((void **)&s->queue, &cap_q, s->stamp_capacity, sizeof *s->queue))
+        return trace_out_of_memory(tr);
+    int n = 0;
+    for (int f = 0; f < p->face_count; f++)
+        for (int j = 0, k = p->face_vertex_count[f]; j < k; j++) {
+            int slot = p->face_first[f] + j;
+            int a = p->face_vertices[slot], b = p->face_vertices[p->face_first[f] + (j + 1) % k];
+            s->edges[n++] = (trace_edge){a < b ? a : b, a < b ? b : a, slot, f};
+            s->neighbour[slot] = -1;
+        }
+    qsort(s->edges, (size_t)n, sizeof *s->edges, compare_edges);
+    for (int i = 0; i + 1 < n; i++) {
+        const trace_edge *x = &s->edges[i], *y = &s->edges[i + 1];
+        if (x->lo == y->lo && x->hi == y->hi) {
+            s->neighbour[x->slot] = y->face;
+            s->neighbour[y->slot] = x->face;
+        }
+    }
+    for (int f = 0; f < p->face_count; f++)
+        s->stamp[f] = 0;
+    for (int v = 0; v < p->vertex_count; v++)
+        s->vstamp[v] = 0;
+    s->stamp_now = 0;
+    return true;
+}
+
+/* Moves the caster's geometry next to the origin (precision far from it) and sizes scratch. */
+static bool setup_caster(trace_tracer *tr, int c)
+{
+    const scene_polyhedron *p = &tr->desc->scene->casters[c].poly;
+    trace_scratch *s = tr->s;
+    tr->poly = p;
+    tr->caster = c;
+    vec3 lo = p->vertices[0], hi = p->vertices[0];
+    for (int i = 1; i < p->vertex_count; i++)
+        lo = vec3_min(lo, p->vertices[i]), hi = vec3_max(hi, p->vertices[i]);
+    tr->origin = vec3_scale(vec3_add(lo, hi), 0.5);
+    tr->scale = vec3_length(vec3_sub(hi, lo));
+    int cap_radius = s->face_capacity;
+    if (!trace_grow((void **)&s->face_centre, &s->face_capacity, p->face_count,
+                    sizeof *s->face_centre) ||
+        !trace_grow((void **)&s->face_radius, &cap_radius, s->face_capacity,
+                    sizeof *s->face_radius) ||
+        !trace_grow((void **)&s->local, &s->local_capacity, p->vertex_count, sizeof *s->local) ||
+        !trace_grow((void **)&s->proj, &s->proj_capacity, 2L * p->vertex_count, sizeof *s->proj) ||
+        !trace_grow((void **)&s->vstamp, &s->vstamp_capacity, p->vertex_count, sizeof *s->vstamp) ||
+        !trace_grow((void **)&s->plane_d, &s->plane_capacity, p->face_count, sizeof *s->plane_d))
+        return trace_out_of_memory(tr);
+    for (int i = 0; i < p->vertex_count; i++)
+        s->local[i] = vec3_sub(p->vertices[i], tr->origin);
+    tr->max_face_vertices = 0;
+    for (int f = 0; f < p->face_count; f++)
+        face_circle(p, s->local, f, &s->face_centre[f], &s->face_radius[f]);
+    for (int f = 0; f < p->face_count; f++) {
+        s->plane_d[f] = p->face_planes[f].d - vec3_dot(p->face_planes[f].normal, tr->origin);
+        if (p->face_vertex_count[f] > tr->max_face_vertices)
+            tr->max_face_vertices = p->face_vertex_count[f];
+    }
+    return build_neighbours(tr);
+}
+
+/* Flux intercepted by face f of caster c in sample k (0 when the face is not lit). */
+static double face_flux(const trace_desc *desc, int c, int f, int k, vec3 light, double e)
+{
+    const scene_polyhedron *p = &desc->scene->casters[c].poly;
+    double cos_l = vec3_dot(p->face_planes[f].normal, light);
+    if (!(cos_l < 0.0))
+        return 0.0;
+    return e * desc->samples->luminance[k] * face_area(p, f) * -cos_l;
+}
+
+static void trace_caster(trace_tracer *tr, int c, vec3 light, double e)
+{
+    const trace_desc *desc = tr->desc;
+    optics_ior_model m = caster_ior(desc, c);
+    if (!setup_caster(tr, c))
+        return;
+    for (int k = 0; k < desc->samples->count && tr->status == CX_OK; k++) {
+        double lambda = desc->samples->lambda_nm[k];
+        tr->sample = k;
+        tr->n_in = optics_ior(&m, lambda);
+        tr->kappa = attenuation_kappa(&desc->scene->casters[c].material, lambda);
+        for (int f = 0; f < tr->poly->face_count && tr->status == CX_OK; f++) {
+            double flux = face_flux(desc, c, f, k, light, e);
+            if (flux > 0.0) {
+                trace_sum_add(&tr->incident, flux);
+                trace_enter_face(tr, f, light, flux);
+            }
+        }
+    }
+}
+
+static void reset_result(trace_result *r)
+{
+    r->beam_count = r->vertex_count = r->event_count = 0;
+    r->batch_count = r->batch_vertex_count = 0;
+    r->stats = (trace_stats){0};
+    trace_scratch *s = r->scratch;
+    s->pt_count = s->vtx_count = s->piece_count = 0;
+}
+
+static void init_tracer(trace_tracer *tr, const trace_desc *desc, trace_result *r, vec3 light,
+                        double e)
+{
+    *tr = (trace_tracer){.desc = desc, .r = r, .s = r->scratch, .st = &r->stats, .status = CX_OK};
+    tr->depth = desc->depth > 0 ? desc->depth : TRACE_DEFAULT_DEPTH;
+    tr->max_beams = desc->max_beams > 0 ? desc->max_beams : TRACE_DEFAULT_MAX_BEAMS;
+    tr->polarized = !desc->polarization_off;
+    tr->plane = desc->scene->plane;
+    double min_flux = desc->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : desc->min_flux;
+    if (min_flux > 0.0) {
+        trace_sum total = {0};
+        for (int c = 0; c < desc->scene->caster_count; c++)
+            for (int k = 0; k < desc->samples->count; k++)
+                for (int f = 0; f < desc->scene->casters[c].poly.face_count; f++)
+                    trace_sum_add(&total, face_flux(desc, c, f, k, light, e));
+        tr->flux_min = min_flux * trace_sum_value(&total);
+    }
+}
+
+static void finish_stats(trace_tracer *tr)
+{
+    trace_stats *st = tr->st;
+    st->incident_flux = trace_sum_value(&tr->incident);
+    st->exit_flux = trace_sum_value(&tr->exit);
+    st->plane_flux = trace_sum_value(&tr->on_plane);
+    st->absorbed_flux = trace_sum_value(&tr->absorbed);
+    st->cutoff_flux = trace_sum_value(&tr->cutoff);
+    trace_sum bal = {0};
+    trace_sum_add(&bal, st->incident_flux);
+    trace_sum_add(&bal, -st->exit_flux);
+    trace_sum_add(&bal, -st->absorbed_flux);
+    trace_sum_add(&bal, -st->cutoff_flux);
+    st->energy_error = st->incident_flux > 0.0 ? fabs(trace_sum_value(&bal)) / st->incident_flux
+                                               : fabs(trace_sum_value(&bal));
+    st->beams = tr->r->beam_count;
+    st->traced_samples = tr->desc->samples->count;
+}
+
+static double ms_since(const struct timespec *t0)
+{
+    struct timespec t1;
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    return (double)(t1.tv_sec - t0->tv_sec) * 1e3 + (double)(t1.tv_nsec - t0->tv_nsec) * 1e-6;
+}
+
+cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
+{
+    struct timespec t0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    if (check_desc(desc, d) != CX_OK)
+        return d->status;
+    if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
+        return diag_fail(d, CX_RUNTIME, "trace: out of memory");
+    reset_result(r);
+    scene_light fallback;
+    const scene_light *l = traced_light(desc->scene, &fallback);
+    vec3 light = vec3_normalize(l->direction);
+    double e = l->intensity * rgb_luminance(l->color);
+    trace_tracer tr;
+    init_tracer(&tr, desc, r, light, e);
+    if (!trace_grow((void **)&r->scratch->path, &r->scratch->path_capacity, tr.depth + 2L,
+                    sizeof *r->scratch->path))
+        return diag_fail(d, CX_RUNTIME, "trace: out of memory");
+    for (int c = 0; c < desc->scene->caster_count && tr.status == CX_OK; c++)
+        trace_caster(&tr, c, light, e);
+    if (tr.status != CX_OK)
+        return diag_fail(d, tr.status, "trace: out of memory after %d beams", r->beam_count);
+    finish_stats(&tr);
+    if (trace_build_batches(r, r->scratch->labels, &desc->scene->plane, d) != CX_OK)
+        return d->status;
+    r->stats.batches = r->batch_count;
+    r->stats.trace_ms = ms_since(&t0);
+    return CX_OK;
+}

@@ -1,0 +1,617 @@
+/* Beams in and through a convex caster: entry, the pieces a beam is cut into by the faces it
+ * reaches, Fresnel splits with polarisation, exit beams (DESIGN §4, paper §3).
+ *
+ * A beam is cut in its cross-section plane (perpendicular to its direction), where areas are
+ * the flux-carrying areas: its polygon and the faces it heads to are projected there and
+ * clipped. The pieces of one beam tile its cross-section as the faces tile the caster's far
+ * side, so a flood fill from the face where the beam's centroid leaves finds them all with
+ * one clip each. The recursion is depth first, with the path and the polygons on stacks. */
+#include <math.h>
+#include <string.h>
+
+#include "trace/trace_internal.h"
+
+/* A beam travelling inside: its polygon (in trace_scratch.vtx) lies on `face`. */
+typedef struct inner_beam {
+    int face, hits;
+    int vfirst, vcount;
+    vec3 dir, s_axis;
+    double flux;
+    optics_stokes pol; /* normalised, S0 = 1, in the frame (s_axis, dir × s_axis, dir) */
+} inner_beam;
+
+/* The Fresnel split of a beam at one interface. */
+typedef struct split {
+    double flux_r, flux_t;
+    optics_stokes pol_r, pol_t;
+    vec3 s_axis;
+    bool tir;
+    double cos_t;
+} split;
+
+static void propagate(trace_tracer *tr, const inner_beam *b);
+
+/* ---- small geometry ------------------------------------------------------------------ */
+
+/* An orthonormal basis (e1, e2) of the plane perpendicular to d, with e1 × e2 = d. */
+static void cross_section_basis(vec3 d, vec3 *e1, vec3 *e2)
+{
+    vec3 a = fabs(d.x) < 0.6 ? vec3_make(1, 0, 0) : vec3_make(0, 1, 0);
+    *e1 = vec3_normalize(vec3_sub(a, vec3_scale(d, vec3_dot(a, d))));
+    *e2 = vec3_cross(d, *e1);
+}
+
+/* Snell's law in vector form: d refracted at a surface whose unit normal n faces the
+ * incoming side (n·d < 0), index ratio eta = n1 / n2, cos_t from the Fresnel solution. */
+static vec3 refract_dir(vec3 d, vec3 n, double eta, double cos_t)
+{
+    double cos_i = -vec3_dot(n, d);
+    return vec3_normalize(vec3_add(vec3_scale(d, eta), vec3_scale(n, eta * cos_i - cos_t)));
+}
+
+static vec3 reflect_dir(vec3 d, vec3 n)
+{
+    return vec3_normalize(vec3_madd(d, n, -2.0 * vec3_dot(d, n)));
+}
+
+/* ---- Fresnel with polarisation -------------------------------------------------------- */
+
+optics_stokes trace_stokes_turn(optics_stokes in, double c, double s)
+{
+    double norm = c * c + s * s, c2 = (c * c - s * s) / norm, s2 = 2.0 * c * s / norm;
+    return (optics_stokes){
+        {in.s[0], c2 * in.s[1] + s2 * in.s[2], -s2 * in.s[1] + c2 * in.s[2], in.s[3]}};
+}
+
+/* Splits flux at an interface with unit normal `normal` (either side), travelling along d.
+ * The Stokes vector is first turned into the interface's frame s = normal × d; at normal
+ * incidence every frame is one, so the beam's own is kept (no 0/0). */
+static split fresnel_split(const trace_tracer *tr, double flux, optics_stokes pol, vec3 s_axis,
+                           vec3 d, vec3 normal, double n1, double n2)
+{
+    double cos_i = fabs(vec3_dot(normal, d));
+    optics_fresnel f = optics_fresnel_dielectric(cos_i, n1, n2);
+    split out = {.tir = f.tir, .cos_t = f.cos_t, .s_axis = s_axis};
+    if (!tr->polarized) {
+        double r = f.tir ? 1.0 : 0.5 * (f.r_s + f.r_p);
+        out.flux_r = flux * r;
+        out.flux_t = f.tir ? 0.0 : flux - out.flux_r;
+        out.pol_r = out.pol_t = optics_stokes_unpolarized(1.0);
+        return out;
+    }
+    vec3 s_new = vec3_cross(normal, d);
+    double len = vec3_length(s_new);
+    if (len > 1e-9) {
+        s_new = vec3_scale(s_new, 1.0 / len);
+        pol =
+            trace_stokes_turn(pol, vec3_dot(s_new, s_axis), vec3_dot(s_new, vec3_cross(d, s_axis)));
+        out.s_axis = s_new;
+    }
+    optics_mueller mr = optics_mueller_reflect(&f), mt = optics_mueller_transmit(&f);
+    optics_stokes sr = optics_mueller_apply(&mr, pol), st = optics_mueller_apply(&mt, pol);
+    double r = f.tir ? 1.0 : fmin(fmax(sr.s[0], 0.0), 1.0);
+    out.flux_r = flux * r;
+    out.flux_t = f.tir ? 0.0 : flux - out.flux_r;
+    for (int i = 0; i < 4; i++) {
+        out.pol_r.s[i] = sr.s[0] > 0.0 ? sr.s[i] / sr.s[0] : (i == 0);
+        out.pol_t.s[i] = st.s[0] > 0.0 ? st.s[i] / st.s[0] : (i == 0);
+    }
+    return out;
+}
+
+/* ---- exit beams ----------------------------------------------------------------------- */
+
+static bool reaches_plane(const trace_tracer *tr, const trace_vtx *v, int n, vec3 dir)
+{
+    double nd = vec3_dot(tr->plane.normal, dir);
+    if (!(fabs(nd) > 1e-12))
+        return false;
+    double tol = 1e-12 * tr->scale;
+    for (int i = 0; i < n; i++) {
+        vec3 w = vec3_add(v[i].p, tr->origin);
+        if ((tr->plane.d - vec3_dot(tr->plane.normal, w)) / nd < -tol)
+            return false;
+    }
+    return true;
+}
+
+/* Writes the polygon in world coordinates after r->vertices[vertex_count]; far from the origin
+ * neighbouring vertices may round to one point, which then becomes one vertex (the edge of
+ * the later one survives). Returns the vertex count. */
+static int world_polygon(trace_tracer *tr, const trace_vtx *v, int n)
+{
+    vec3 *out = tr->r->vertices + tr->r->vertex_count;
+    int32_t *lab = tr->s->labels + tr->r->vertex_count;
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        vec3 w = vec3_add(v[i].p, tr->origin);
+        if (m > 0 && w.x == out[m - 1].x && w.y == out[m - 1].y && w.z == out[m - 1].z)
+            m--;
+        out[m] = w;
+        lab[m++] = v[i].label;
+    }
+    while (m >= 2 && out[m - 1].x == out[0].x && out[m - 1].y == out[0].y &&
+           out[m - 1].z == out[0].z)
+        m--;
+    return m;
+}
+
+/* Counts flux that is not traced further. */
+static void cut(trace_tracer *tr, double flux, long *counter)
+{
+    trace_sum_add(&tr->cutoff, flux);
+    (*counter)++;
+}
+
+static bool reserve_exit(trace_tracer *tr, int n, int event_count)
+{
+    trace_result *r = tr->r;
+    trace_scratch *s = tr->s;
+    if (!trace_grow((void **)&r->beams, &r->beam_capacity, (long)r->beam_count + 1,
+                    sizeof *r->beams) ||
+        !trace_grow((void **)&r->vertices, &r->vertex_capacity, (long)r->vertex_count + n,
+                    sizeof *r->vertices) ||
+        !trace_grow((void **)&s->labels, &s->label_capacity, (long)r->vertex_count + n,
+                    sizeof *s->labels) ||
+        !trace_grow((void **)&r->events, &r->event_capacity, (long)r->event_count + event_count,
+                    sizeof *r->events))
+        return trace_out_of_memory(tr);
+    return true;
+}
+
+/* Appends an exit beam with the current path (events 0 .. event_count − 1). */
+static bool emit_beam(trace_tracer *tr, const trace_vtx *v, int n, vec3 dir, double flux,
+                      optics_stokes pol, double mean_path, int event_count)
+{
+    trace_result *r = tr->r;
+    if (!reserve_exit(tr, n, event_count))
+        return false;
+    int m = world_polygon(tr, v, n);
+    if (m < 3) { /* narrower than the world coordinates resolve */
+        cut(tr, flux, &tr->st->cut_by_sliver);
+        return true;
+    }
+    trace_beam *b = &r->beams[r->beam_count++];
+    *b = (trace_beam){.sample = tr->sample,
+                      .caster = tr->caster,
+                      .batch = -1,
+                      .vertex_first = r->vertex_count,
+                      .vertex_count = m,
+                      .event_first = r->event_count,
+                      .event_count = event_count,
+                      .dir = dir,
+                      .flux = flux,
+                      .optical_path = mean_path};
+    for (int i = 0; i < 4; i++)
+        b->stokes[i] = i == 0 ? flux : pol.s[i] * flux;
+    r->vertex_count += m;
+    memcpy(r->events + r->event_count, tr->s->path, sizeof *r->events * (size_t)event_count);
+    r->event_count += event_count;
+    b->reaches_plane = reaches_plane(tr, v, n, dir);
+    trace_sum_add(&tr->exit, flux);
+    if (b->reaches_plane)
+        trace_sum_add(&tr->on_plane, flux);
+    else
+        tr->st->missed_plane++;
+    return true;
+}
+
+static bool too_small(const trace_tracer *tr, double flux)
+{
+    return !(flux > 0.0) || flux < tr->flux_min;
+}
+static bool budget_spent(const trace_tracer *tr)
+{
+    return tr->r->beam_count >= tr->max_beams;
+}
+
+/* ---- inside ---------------------------------------------------------------------------- */
+
+/* Lifts a cross-section polygon onto face g's plane along d (caster-local space). */
+static bool lift_piece(trace_tracer *tr, const trace_piece *pc, vec3 e1, vec3 e2, vec3 d,
+                       int *first)
+{
+    trace_scratch *s = tr->s;
+    if (!trace_grow((void **)&s->vtx, &s->vtx_capacity, (long)s->vtx_count + pc->count,
+                    sizeof *s->vtx))
+        return trace_out_of_memory(tr);
+    vec3 ng = tr->poly->face_planes[pc->face].normal;
+    double dg = s->plane_d[pc->face], nd = vec3_dot(ng, d);
+    *first = s->vtx_count;
+    for (int i = 0; i < pc->count; i++) {
+        const trace_pt2 *w = &s->pts[pc->first + i];
+        vec3 q = vec3_add(vec3_scale(e1, w->x), vec3_scale(e2, w->y));
+        s->vtx[s->vtx_count++] =
+            (trace_vtx){vec3_madd(q, d, (dg - vec3_dot(ng, q)) / nd), w->path, w->label};
+    }
+    return true;
+}
+
+/* The reflected part of a piece (its polygon at vtx[first]) goes on, unless cut. */
+static void reflect_on(trace_tracer *tr, const inner_beam *b, const trace_piece *pc,
+                       const split *sp, int first)
+{
+    int k = b->hits + 1;
+    if (!(sp->flux_r > 0.0))
+        return;
+    if (k >= tr->depth) {
+        cut(tr, sp->flux_r, &tr->st->cut_by_depth);
+    } else if (too_small(tr, sp->flux_r)) {
+        cut(tr, sp->flux_r, &tr->st->cut_by_flux);
+    } else {
+        tr->s->path[k] = (trace_event){pc->face, 'R'};
+        vec3 ng = tr->poly->face_planes[pc->face].normal;
+        inner_beam rb = {.face = pc->face,
+                         .hits = k,
+                         .vfirst = first,
+                         .vcount = pc->count,
+                         .dir = reflect_dir(b->dir, ng),
+                         .s_axis = sp->s_axis,
+                         .flux = sp->flux_r,
+                         .pol = sp->pol_r};
+        propagate(tr, &rb);
+    }
+}
+
+/* One piece on face g: Fresnel split, the exit beam, and the reflected beam traced on. */
+static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *pc, double flux,
+                     vec3 e1, vec3 e2)
+{
+    int k = b->hits + 1; /* this interaction's event index */
+    long *counter = too_small(tr, flux) ? &tr->st->cut_by_flux
+                    : budget_spent(tr)  ? &tr->st->cut_by_budget
+                                        : NULL;
+    if (counter) {
+        cut(tr, flux, counter);
+        return;
+    }
+    vec3 ng = tr->poly->face_planes[pc->face].normal;
+    split sp = fresnel_split(tr, flux, b->pol, b->s_axis, b->dir, ng, tr->n_in, 1.0);
+    int first;
+    if (!lift_piece(tr, pc, e1, e2, b->dir, &first))
+        return;
+    if (!sp.tir) {
+        tr->s->path[k] = (trace_event){pc->face, 'T'};
+        vec3 t = refract_dir(b->dir, vec3_neg(ng), tr->n_in, sp.cos_t);
+        if (too_small(tr, sp.flux_t))
+            cut(tr, sp.flux_t, &tr->st->cut_by_flux);
+        else
+            emit_beam(tr, tr->s->vtx + first, pc->count, t, sp.flux_t, sp.pol_t, pc->mean_path,
+                      k + 1);
+    }
+    if (tr->status == CX_OK)
+        reflect_on(tr, b, pc, &sp, first);
+    tr->s->vtx_count = first;
+}
+
+/* The beam polygon in cross-section coordinates, reversed so it runs counter-clockwise
+ * (seen along −d its face is seen from inside). Reversing moves each edge label to the
+ * other end of its edge. */
+static void beam_cross_section(trace_tracer *tr, const inner_beam *b, vec3 e1, vec3 e2,
+                               trace_pt2 *out)
+{
+    const trace_vtx *v = tr->s->vtx + b->vfirst;
+    int m = b->vcount;
+    for (int k = 0; k < m; k++) {
+        const trace_vtx *p = &v[m - 1 - k];
+        out[k] = (trace_pt2){vec3_dot(p->p, e1), vec3_dot(p->p, e2), p->path,
+                             v[(2 * m - 2 - k) % m].label};
+    }
+}
+
+/* Plain comparisons: fmin/fmax are library calls here and this is the hot loop. */
+static inline double min2(double a, double b)
+{
+    return a < b ? a : b;
+}
+static inline double max2(double a, double b)
+{
+    return a > b ? a : b;
+}
+
+static void bounds2(const trace_pt2 *p, int n, double lo[2], double hi[2])
+{
+    lo[0] = hi[0] = p[0].x;
+    lo[1] = hi[1] = p[0].y;
+    for (int i = 1; i < n; i++) {
+        lo[0] = min2(lo[0], p[i].x), hi[0] = max2(hi[0], p[i].x);
+        lo[1] = min2(lo[1], p[i].y), hi[1] = max2(hi[1], p[i].y);
+    }
+}
+
+/* Projects face g's vertices onto the current cross-section, each vertex once per beam. */
+static void project_face(trace_tracer *tr, int g)
+{
+    trace_scratch *s = tr->s;
+    const scene_polyhedron *p = tr->poly;
+    const int *idx = p->face_vertices + p->face_first[g];
+    for (int j = 0; j < p->face_vertex_count[g]; j++) {
+        int v = idx[j];
+        if (s->vstamp[v] != s->stamp_now) {
+            s->vstamp[v] = s->stamp_now;
+            s->proj[2 * v] = vec3_dot(s->local[v], tr->e1);
+            s->proj[2 * v + 1] = vec3_dot(s->local[v], tr->e2);
+        }
+    }
+}
+
+/* Clips the beam's cross-section P (count m, at pts[p_first]) by face g's projection;
+ * returns the piece's vertex count, written at pts[pt_count] (0: no overlap). */
+static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, const double lo[2],
+                        const double hi[2])
+{
+    trace_scratch *s = tr->s;
+    const scene_polyhedron *poly = tr->poly;
+    const int *idx = poly->face_vertices + poly->face_first[g];
+    int k = poly->face_vertex_count[g];
+    project_face(tr, g);
+    double flo[2] = {INFINITY, INFINITY}, fhi[2] = {-INFINITY, -INFINITY};
+    for (int j = 0; j < k; j++) {
+        const double *q = s->proj + 2 * idx[j];
+        flo[0] = min2(flo[0], q[0]), fhi[0] = max2(fhi[0], q[0]);
+        flo[1] = min2(flo[1], q[1]), fhi[1] = max2(fhi[1], q[1]);
+    }
+    if (flo[0] >= hi[0] || fhi[0] <= lo[0] || flo[1] >= hi[1] || fhi[1] <= lo[1])
+        return 0;
+    trace_pt2 *a = s->clip_a, *c = s->clip_b;
+    memcpy(a, s->pts + p_first, sizeof *a * (size_t)m);
+    int n = m;
+    double tol = 1e-12 * max2(hi[0] - lo[0], hi[1] - lo[1]);
+    for (int j = 0; j < k && n > 0; j++) {
+        const double *p0 = s->proj + 2 * idx[j], *p1 = s->proj + 2 * idx[(j + 1) % k];
+        n = trace_clip_halfplane(a, n, p0[0], p0[1], p1[0], p1[1], TRACE_LABEL(event, j), tol, c);
+        trace_pt2 *t = a;
+        a = c, c = t;
+    }
+    n = trace_polygon_clean(a, n, tol);
+    if (n < 3)
+        return 0;
+    memcpy(s->pts + s->pt_count, a, sizeof *a * (size_t)n);
+    return n;
+}
+
+/* Distance along d from face f's plane to face g's plane at each piece vertex, added to
+ * the path lengths; then the attenuation integrals before and after the segment. */
+static void piece_integrals(trace_tracer *tr, const inner_beam *b, trace_piece *pc, vec3 e1,
+                            vec3 e2)
+{
+    trace_scratch *s = tr->s;
+    vec3 nf = tr->poly->face_planes[b->face].normal, ng = tr->poly->face_planes[pc->face].normal;
+    double df = s->plane_d[b->face], dg = s->plane_d[pc->face];
+    double nfd = vec3_dot(nf, b->dir), ngd = vec3_dot(ng, b->dir);
+    trace_pt2 *p = s->pts + pc->first;
+    pc->pre = trace_polygon_transmitted(p, pc->count, tr->kappa, NULL);
+    for (int i = 0; i < pc->count; i++) {
+        vec3 q = vec3_add(vec3_scale(e1, p[i].x), vec3_scale(e2, p[i].y));
+        double t = (dg - vec3_dot(ng, q)) / ngd - (df - vec3_dot(nf, q)) / nfd;
+        p[i].path += fmax(t, 0.0);
+    }
+    pc->post = trace_polygon_transmitted(p, pc->count, tr->kappa, &pc->mean_path);
+}
+
+static bool reserve_level(trace_tracer *tr, int m)
+{
+    trace_scratch *s = tr->s;
+    const scene_polyhedron *poly = tr->poly;
+    long clip = (long)m + tr->max_face_vertices + 2;
+    long pts = (long)s->pt_count + m + (long)poly->face_count * (m + 1) +
+               (long)poly->face_count * tr->max_face_vertices;
+    if (!trace_grow((void **)&s->pts, &s->pt_capacity, pts, sizeof *s->pts) ||
+        !trace_grow((void **)&s->pieces, &s->piece_capacity,
+                    (long)s->piece_count + poly->face_count, sizeof *s->pieces))
+        return trace_out_of_memory(tr);
+    if (clip > s->clip_capacity) {
+        int cap_b = s->clip_capacity;
+        if (!trace_grow((void **)&s->clip_a, &s->clip_capacity, clip, sizeof *s->clip_a) ||
+            !trace_grow((void **)&s->clip_b, &cap_b, s->clip_capacity, sizeof *s->clip_b))
+            return trace_out_of_memory(tr);
+    }
+    return true;
+}
+
+/* The geometry shared by the pieces of one beam. */
+typedef struct level {
+    const inner_beam *b;
+    vec3 e1, e2;
+    int p_first, m; /* the beam's cross-section in pts */
+    double lo[2], hi[2], area;
+    double whole;   /* ∫ attenuation over the beam's cross-section */
+    double covered; /* Σ of the pieces' pre integrals */
+} level;
+
+/* Face g can receive part of the beam: it faces along d and its bounding circle meets the
+ * beam's bounding box. */
+static bool front_candidate(const trace_tracer *tr, const level *lv, int g)
+{
+    const trace_scratch *s = tr->s;
+    if (g == lv->b->face || !(vec3_dot(tr->poly->face_planes[g].normal, lv->b->dir) > 0.0))
+        return false;
+    double cx = vec3_dot(s->face_centre[g], lv->e1), cy = vec3_dot(s->face_centre[g], lv->e2);
+    double r = s->face_radius[g];
+    return !(cx + r <= lv->lo[0] || cx - r >= lv->hi[0] || cy + r <= lv->lo[1] ||
+             cy - r >= lv->hi[1]);
+}
+
+/* Clips the beam by face g and records the piece; returns its vertex count (0: none). */
+static int add_piece(trace_tracer *tr, level *lv, int g)
+{
+    trace_scratch *s = tr->s;
+    int n = clip_by_face(tr, lv->p_first, lv->m, g, lv->b->hits + 1, lv->lo, lv->hi);
+    if (n == 0)
+        return 0;
+    double area = trace_polygon_area(s->pts + s->pt_count, n);
+    if (!(area > 0.0))
+        return 0;
+    trace_piece *pc = &s->pieces[s->piece_count++];
+    *pc = (trace_piece){
+        .face = g, .first = s->pt_count, .count = n, .sliver = area <= 1e-15 * lv->area};
+    s->pt_count += n;
+    piece_integrals(tr, lv->b, pc, lv->e1, lv->e2);
+    lv->covered += pc->pre;
+    return n;
+}
+
+/* The face through which the ray from c (inside, caster-local) along d leaves the convex
+ * caster: the smallest t = (d_g − n_g·c) / (n_g·d) over the faces it heads to, compared by
+ * cross-multiplication. -1 when there is none (a degenerate caster). */
+static int exit_face(const trace_tracer *tr, vec3 c, vec3 d, int skip)
+{
+    const scene_polyhedron *p = tr->poly;
+    int best = -1;
+    double best_num = 0.0, best_den = 1.0;
+    for (int g = 0; g < p->face_count; g++) {
+        double den = vec3_dot(p->face_planes[g].normal, d);
+        if (g == skip || !(den > 0.0))
+            continue;
+        double num = tr->s->plane_d[g] - vec3_dot(p->face_planes[g].normal, c);
+        if (best < 0 || num * best_den < best_num * den) {
+            best = g;
+            best_num = num, best_den = den;
+        }
+    }
+    return best;
+}
+
+/* The pieces tile the beam's cross-section like the faces tile the object's far side, so
+ * from the face where the beam's centroid leaves a flood fill across the face edges that the
+ * pieces were cut by finds every piece, with one clip per piece. */
+static void flood_pieces(trace_tracer *tr, level *lv, int seed)
+{
+    trace_scratch *s = tr->s;
+    const scene_polyhedron *p = tr->poly;
+    int head = 0, tail = 0, event = lv->b->hits + 1;
+    s->queue[tail++] = seed;
+    s->stamp[seed] = s->stamp_now;
+    while (head < tail) {
+        int g = s->queue[head++], n = add_piece(tr, lv, g);
+        const trace_pt2 *pc = s->pts + s->pt_count - n;
+        for (int i = 0; i < n; i++) {
+            if ((pc[i].label >> 16) != event)
+                continue;
+            int nb = s->neighbour[p->face_first[g] + (pc[i].label & 0xffff)];
+            if (nb >= 0 && s->stamp[nb] != s->stamp_now && front_candidate(tr, lv, nb)) {
+                s->stamp[nb] = s->stamp_now;
+                s->queue[tail++] = nb;
+            }
+        }
+    }
+}
+
+/* Cuts the beam's cross-section into pieces, one per face it reaches. */
+static int cut_pieces(trace_tracer *tr, level *lv)
+{
+    trace_scratch *s = tr->s;
+    int first_piece = s->piece_count;
+    const trace_pt2 *p = s->pts + lv->p_first;
+    bounds2(p, lv->m, lv->lo, lv->hi);
+    lv->area = trace_polygon_area(p, lv->m);
+    vec3 c = {0, 0, 0};
+    const trace_vtx *v = s->vtx + lv->b->vfirst;
+    for (int i = 0; i < lv->m; i++)
+        c = vec3_add(c, v[i].p);
+    int seed = exit_face(tr, vec3_scale(c, 1.0 / lv->m), lv->b->dir, lv->b->face);
+    if (seed >= 0 && front_candidate(tr, lv, seed))
+        flood_pieces(tr, lv, seed);
+    /* No face past the centroid, or the flood fill left a real part of the beam uncovered (a
+     * piece it had to cross was too thin to keep): every face then gets its clip. Smaller
+     * gaps are cracks: faces stored in float coordinates are planar to ~1e-8 of the object's
+     * size only, and a beam cut at one face can overhang the next by that much; the full
+     * scan would not cover it either. Its flux is counted (uncovered_flux). */
+    if (!(lv->covered >= (1.0 - 1e-6) * lv->whole)) {
+        if (s->piece_count > first_piece)
+            s->pt_count = s->pieces[first_piece].first;
+        s->piece_count = first_piece;
+        lv->covered = 0.0;
+        tr->st->flood_fallbacks++;
+        for (int g = 0; g < tr->poly->face_count; g++)
+            if (front_candidate(tr, lv, g))
+                add_piece(tr, lv, g);
+    }
+    return s->piece_count - first_piece;
+}
+
+static void propagate(trace_tracer *tr, const inner_beam *b)
+{
+    trace_scratch *s = tr->s;
+    if (tr->status != CX_OK || !reserve_level(tr, b->vcount))
+        return;
+    int pt_base = s->pt_count, piece_base = s->piece_count;
+    vec3 e1, e2;
+    cross_section_basis(b->dir, &e1, &e2);
+    tr->e1 = e1, tr->e2 = e2;
+    tr->s->stamp_now++; /* new marks for the projected vertices and the flood fill */
+    beam_cross_section(tr, b, e1, e2, s->pts + pt_base);
+    s->pt_count += b->vcount;
+    double whole = trace_polygon_transmitted(s->pts + pt_base, b->vcount, tr->kappa, NULL);
+    level lv = {.b = b, .e1 = e1, .e2 = e2, .p_first = pt_base, .m = b->vcount, .whole = whole};
+    int count = cut_pieces(tr, &lv);
+    /* Shares of the parent's flux: exact coverage gives covered == whole; rounding (or a
+     * coverage gap) is resolved towards handing on no more than the parent had. */
+    double denom = fmax(lv.covered, whole), handed = 0.0;
+    for (int i = 0; i < count && denom > 0.0; i++) {
+        trace_piece pc = s->pieces[piece_base + i];
+        double in = b->flux * (pc.pre / denom), out = b->flux * (pc.post / denom);
+        handed += in;
+        trace_sum_add(&tr->absorbed, in - out);
+        if (pc.sliver)
+            cut(tr, out, &tr->st->cut_by_sliver);
+        else
+            hit_face(tr, b, &pc, out, e1, e2);
+    }
+    trace_sum_add(&tr->cutoff, b->flux - handed);
+    tr->st->uncovered_flux += b->flux - handed;
+    s->pt_count = pt_base;
+    s->piece_count = piece_base;
+}
+
+/* ---- entry ------------------------------------------------------------------------------ */
+
+static bool push_face_polygon(trace_tracer *tr, int f, int *first)
+{
+    trace_scratch *s = tr->s;
+    const scene_polyhedron *p = tr->poly;
+    int k = p->face_vertex_count[f];
+    if (!trace_grow((void **)&s->vtx, &s->vtx_capacity, (long)s->vtx_count + k, sizeof *s->vtx))
+        return trace_out_of_memory(tr);
+    *first = s->vtx_count;
+    for (int j = 0; j < k; j++)
+        s->vtx[s->vtx_count++] =
+            (trace_vtx){s->local[p->face_vertices[p->face_first[f] + j]], 0.0, TRACE_LABEL(0, j)};
+    return true;
+}
+
+/* A lit face: the external reflection leaves at once; the refracted beam is traced. */
+void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux)
+{
+    vec3 nf = tr->poly->face_planes[f].normal;
+    vec3 s_axis;
+    vec3 dummy;
+    cross_section_basis(light, &s_axis, &dummy);
+    split sp =
+        fresnel_split(tr, flux, optics_stokes_unpolarized(1.0), s_axis, light, nf, 1.0, tr->n_in);
+    int first;
+    if (!push_face_polygon(tr, f, &first))
+        return;
+    int k = tr->poly->face_vertex_count[f];
+    tr->s->path[0] = (trace_event){f, 'R'};
+    if (too_small(tr, sp.flux_r))
+        cut(tr, sp.flux_r, &tr->st->cut_by_flux);
+    else if (budget_spent(tr))
+        cut(tr, sp.flux_r, &tr->st->cut_by_budget);
+    else if (!emit_beam(tr, tr->s->vtx + first, k, reflect_dir(light, nf), sp.flux_r, sp.pol_r, 0.0,
+                        1))
+        return;
+    tr->s->path[0] = (trace_event){f, 'T'};
+    inner_beam b = {.face = f,
+                    .vfirst = first,
+                    .vcount = k,
+                    .dir = refract_dir(light, nf, 1.0 / tr->n_in, sp.cos_t),
+                    .s_axis = sp.s_axis,
+                    .flux = sp.flux_t,
+                    .pol = sp.pol_t};
+    if (too_small(tr, sp.flux_t))
+        cut(tr, sp.flux_t, &tr->st->cut_by_flux);
+    else
+        propagate(tr, &b);
+    tr->s->vtx_count = first;
+}

@@ -1,0 +1,187 @@
+/* Internals of the beam tracer shared by its source files (not part of the public API).
+ *
+ * trace.c      the run: checks, materials, per caster and sample, energy totals
+ * trace_beam.c entry, cutting beams into pieces, Fresnel splits, exit beams
+ * trace_geom.c 2-D convex clipping with edge labels, areas, the exponential integral
+ * trace_batch.c grouping of exit beams into batches and the vertex matching
+ * trace_store.c growable arrays, the result's storage, path strings */
+#ifndef CAUSTICS_TRACE_INTERNAL_H
+#define CAUSTICS_TRACE_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "trace/trace.h"
+
+/* An edge label names the constraint that made a polygon edge: edge j of the face met at
+ * event e of the path (event 0 = the entry face). Labels are unique within one path, so they
+ * identify "the same" edge in the beams of different wavelengths. */
+#define TRACE_LABEL(event, edge) ((int32_t)(((uint32_t)(event) << 16) | (uint32_t)(edge)))
+#define TRACE_MAX_FACE_EDGES 65535
+
+/* A vertex of a beam polygon in cross-section coordinates, with the geometric path length
+ * travelled inside at that point (affine across a parallel beam) and the label of the edge
+ * that starts at this vertex. */
+typedef struct trace_pt2 {
+    double x, y;
+    double path;
+    int32_t label;
+} trace_pt2;
+
+/* A vertex of a beam polygon in space (caster-local coordinates). */
+typedef struct trace_vtx {
+    vec3 p;
+    double path;
+    int32_t label;
+} trace_vtx;
+
+/* Neumaier's compensated sum: the energy balance closes to rounding of the final sum, not
+ * to the rounding of millions of additions. */
+typedef struct trace_sum {
+    double sum, comp;
+} trace_sum;
+
+static inline void trace_sum_add(trace_sum *s, double v)
+{
+    double t = s->sum + v;
+    if (fabs(s->sum) >= fabs(v))
+        s->comp += (s->sum - t) + v;
+    else
+        s->comp += (v - t) + s->sum;
+    s->sum = t;
+}
+static inline double trace_sum_value(const trace_sum *s)
+{
+    return s->sum + s->comp;
+}
+
+/* Grows *p (elements of `size` bytes, capacity *cap) to hold at least `need`; false when out
+ * of memory or the count would overflow an int. */
+bool trace_grow(void **p, int *cap, long need, size_t size);
+
+/* ---- geometry (trace_geom.c) ---------------------------------------------------------- */
+
+/* Keeps the part of the convex polygon in[0..n) (counter-clockwise) left of the directed line
+ * a → b, points within distance tol of it included; the edge made along the line gets
+ * `label`. out must hold n + 1 vertices. */
+int trace_clip_halfplane(const trace_pt2 *in, int n, double ax, double ay, double bx, double by,
+                         int32_t label, double tol, trace_pt2 *out);
+/* Drops vertices whose outgoing edge is shorter than tol; returns the new count. */
+int trace_polygon_clean(trace_pt2 *p, int n, double tol);
+/* Signed area (counter-clockwise positive). */
+double trace_polygon_area(const trace_pt2 *p, int n);
+/* ∫ exp(−kappa · path) dA over the polygon, exact for path affine across it (kappa ≥ 0);
+ * kappa = 0 gives the area. Also the area-weighted mean of path in *mean_path when not NULL. */
+double trace_polygon_transmitted(const trace_pt2 *p, int n, double kappa, double *mean_path);
+/* ∫_T exp(f) dA / area(T) for f affine on a triangle with vertex values f0, f1, f2: twice the
+ * second divided difference of exp, with a series where the values are close. */
+double trace_exp_mean_triangle(double f0, double f1, double f2);
+
+/* optics_stokes_rotate by the angle φ given as cos φ = c, sin φ = s (the new s axis is
+ * c·s_old + s·p_old), without atan2 and sincos: (S1, S2) turn by −2φ. (c, s) need not be
+ * normalised. */
+optics_stokes trace_stokes_turn(optics_stokes in, double c, double s);
+
+/* ---- batches (trace_batch.c) ---------------------------------------------------------- */
+
+/* Sorts the exit beams into batches and writes the matched vertices. `labels` runs parallel
+ * to r->vertices; `plane` is the receiving plane (for the convexity check of the blends). */
+cx_status trace_build_batches(trace_result *r, const int32_t *labels, const scene_plane *plane,
+                              cx_diag *d);
+
+/* A piece of a beam cut out by one target face (a "virtual facet"). */
+typedef struct trace_piece {
+    int face;
+    int first, count; /* in trace_scratch.pts */
+    double pre;       /* ∫ attenuation at the start of the segment over the cross-section */
+    double post;      /* the same at its end, on the target face */
+    double mean_path; /* area-weighted mean path length at the end */
+    bool sliver;      /* too thin to carry on: its flux is counted as cut off */
+} trace_piece;
+
+/* A polyhedron edge by its vertex pair, for finding the face across it. */
+typedef struct trace_edge {
+    int32_t lo, hi, slot, face;
+} trace_edge;
+
+/* Scratch kept in trace_result between runs. */
+typedef struct trace_scratch {
+    trace_piece *pieces; /* used as a stack */
+    int piece_count, piece_capacity;
+    double *plane_d; /* the caster's face planes relative to its centre */
+    int plane_capacity;
+    int32_t *neighbour; /* per face-vertex slot: the face across the edge starting there */
+    int neighbour_capacity;
+    trace_edge *edges; /* for building neighbour */
+    int edge_capacity;
+    int32_t *stamp, *queue; /* per face: flood-fill marks and queue */
+    int32_t stamp_now;
+    int stamp_capacity;
+    int32_t *vstamp; /* per vertex: projected for the beam with this stamp */
+    int vstamp_capacity;
+    vec3 *face_centre;   /* relative to the caster's centre */
+    double *face_radius; /* every vertex of the face lies within it of face_centre */
+    int face_capacity;
+    trace_pt2 *pts; /* cross-section polygons, used as a stack */
+    int pt_count, pt_capacity;
+    trace_vtx *vtx; /* beam polygons in space, used as a stack */
+    int vtx_count, vtx_capacity;
+    trace_pt2 *clip_a, *clip_b; /* ping-pong clip buffers */
+    int clip_capacity;
+    double *proj; /* caster vertices projected onto the current cross-section (x, y pairs) */
+    int proj_capacity;
+    vec3 *local; /* caster vertices relative to the caster's centre */
+    int local_capacity;
+    trace_event *path; /* the path of the beam being traced */
+    int path_capacity;
+    int32_t *labels; /* parallel to trace_result.vertices */
+    int label_capacity;
+    /* batch building */
+    int32_t *order, *order_tmp;
+    uint64_t *hash;
+    int order_capacity;
+    double *flat; /* matched polygons of one batch in 2-D, for the convexity check */
+    int flat_capacity;
+    trace_beam *beams_tmp;
+    int beams_tmp_capacity;
+    int32_t *merged; /* three label cycles: the batch's, a merge target, one beam's */
+    double *merged_angle;
+    int merged_capacity;
+    int32_t *match;
+    int match_capacity;
+} trace_scratch;
+
+/* ---- the run (trace.c) and the beams (trace_beam.c) ----------------------------------- */
+
+/* The state of one trace_run. */
+typedef struct trace_tracer {
+    const trace_desc *desc;
+    trace_result *r;
+    trace_scratch *s;
+    const scene_polyhedron *poly;
+    vec3 origin; /* caster centre: geometry is done relative to it */
+    int caster, sample, depth, max_face_vertices;
+    double n_in;     /* refractive index inside, at this sample */
+    double kappa;    /* attenuation coefficient at this sample, per world unit */
+    double flux_min; /* absolute cut-off */
+    long max_beams;
+    double scale; /* the caster's bounding-box diagonal */
+    vec3 e1, e2;  /* cross-section basis of the beam being cut */
+    bool polarized;
+    scene_plane plane;
+    trace_sum incident, exit, on_plane, absorbed, cutoff;
+    trace_stats *st;
+    cx_status status; /* CX_RUNTIME once an allocation failed */
+} trace_tracer;
+
+static inline bool trace_out_of_memory(trace_tracer *tr)
+{
+    tr->status = CX_RUNTIME;
+    return false;
+}
+
+/* Lit face f of the current caster receives `flux`: its external reflection leaves, the
+ * refracted beam is traced through the caster. */
+void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux);
+
+#endif

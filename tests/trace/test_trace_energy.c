@@ -1,0 +1,357 @@
+/* Energy balance, finiteness and batch invariants over many shapes, lights and materials,
+ * the models in models/, repeatability, and the refusals (point lights, non-convex). */
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "fixtures.h"
+
+static bool beam_finite(const trace_result *r, const trace_beam *b)
+{
+    bool ok = vec3_is_finite(b->dir) && isfinite(b->flux) && b->flux >= 0.0 &&
+              isfinite(b->optical_path) && fabs(vec3_length(b->dir) - 1.0) < 1e-12;
+    for (int i = 0; i < 4; i++)
+        ok = ok && isfinite(b->stokes[i]);
+    ok = ok && b->stokes[0] == b->flux && fabs(b->stokes[1]) <= b->flux * (1 + 1e-12);
+    for (int i = 0; i < b->vertex_count; i++)
+        ok = ok && vec3_is_finite(r->vertices[b->vertex_first + i]);
+    return ok && b->vertex_count >= 3;
+}
+
+static bool same_point(vec3 a, vec3 b)
+{
+    return a.x == b.x && a.y == b.y && a.z == b.z;
+}
+
+/* The matched polygon with repeats removed is the beam's own polygon, cyclically rotated. */
+static bool matched_is_own(const trace_result *r, const trace_batch *tb, int s)
+{
+    const trace_beam *b = &r->beams[tb->beam_first + s];
+    const vec3 *m = r->batch_vertices + tb->vertex_first + s * tb->vertex_count;
+    const vec3 *own = r->vertices + b->vertex_first;
+    vec3 uniq[4096];
+    int u = 0;
+    for (int k = 0; k < tb->vertex_count && u < 4096; k++)
+        if (u == 0 || !same_point(uniq[u - 1], m[k]))
+            uniq[u++] = m[k];
+    while (u > 1 && same_point(uniq[u - 1], uniq[0]))
+        u--;
+    if (u != b->vertex_count)
+        return false;
+    for (int shift = 0; shift < u; shift++) {
+        bool all = true;
+        for (int k = 0; k < u && all; k++)
+            all = same_point(uniq[(k + shift) % u], own[k]);
+        if (all)
+            return true;
+    }
+    return false;
+}
+
+static int same_path(const trace_result *r, const trace_beam *a, const trace_beam *b)
+{
+    if (a->caster != b->caster || a->event_count != b->event_count)
+        return 0;
+    return memcmp(r->events + a->event_first, r->events + b->event_first,
+                  sizeof *r->events * (size_t)a->event_count) == 0;
+}
+
+static void check_batches(const trace_result *r, const char *what)
+{
+    long covered = 0;
+    int bad = 0;
+    for (int t = 0; t < r->batch_count; t++) {
+        const trace_batch *tb = &r->batches[t];
+        covered += tb->sample_count;
+        for (int s = 0; s < tb->sample_count; s++) {
+            const trace_beam *b = &r->beams[tb->beam_first + s];
+            bool ok = b->batch == t && b->sample == tb->sample_first + s &&
+                      same_path(r, b, &r->beams[tb->beam_first]) && matched_is_own(r, tb, s);
+            bad += !ok;
+        }
+    }
+    /* maximal runs: no beam continues a batch's path in the next sample outside it, unless
+     * the run was split (and counted) because the edge orders could not be matched */
+    long continued = 0;
+    for (int t = 0; t + 1 < r->batch_count; t++) {
+        const trace_batch *a = &r->batches[t], *b = &r->batches[t + 1];
+        const trace_beam *last = &r->beams[a->beam_first + a->sample_count - 1];
+        continued += same_path(r, last, &r->beams[b->beam_first]) &&
+                     r->beams[b->beam_first].sample == last->sample + 1;
+    }
+    CHECK(continued == r->stats.batch_splits);
+    CHECK(covered == r->beam_count);
+    CHECK(bad == 0);
+    if (bad)
+        fprintf(stderr, "%s: %d batch invariants broken\n", what, bad);
+}
+
+static void check_result(const trace_result *r, const char *what)
+{
+    const trace_stats *st = &r->stats;
+    int bad = 0;
+    for (int i = 0; i < r->beam_count; i++)
+        bad += !beam_finite(r, &r->beams[i]);
+    CHECK(bad == 0);
+    CHECK(st->energy_error <= 1e-12);
+    CHECK(isfinite(st->incident_flux) && st->incident_flux > 0.0);
+    CHECK(st->absorbed_flux >= -1e-15 * st->incident_flux &&
+          st->cutoff_flux >= -1e-15 * st->incident_flux);
+    CHECK(st->plane_flux <= st->exit_flux * (1 + 1e-15));
+    /* beam parts no face receives: only cracks of float-precision faces (the models) */
+    CHECK(st->uncovered_flux <= 1e-6 * st->incident_flux);
+    if (st->energy_error > 1e-12 || bad)
+        fprintf(stderr, "%s: energy error %.3g, %d bad beams\n", what, st->energy_error, bad);
+    check_batches(r, what);
+}
+
+static unsigned rng_state = 12345u;
+static double rnd(void)
+{
+    rng_state = rng_state * 1664525u + 1013904223u;
+    return (rng_state >> 8) / 16777216.0;
+}
+
+static void random_hull(scene_polyhedron *p, int n, double scale, vec3 centre)
+{
+    vec3 pts[32];
+    for (int i = 0; i < n; i++) {
+        double z = 2 * rnd() - 1, phi = 6.283185307179586 * rnd(), s = sqrt(1 - z * z);
+        pts[i] = vec3_madd(centre, vec3_make(s * cos(phi), z, s * sin(phi)), scale);
+    }
+    fixture_hull(p, pts, n);
+}
+
+typedef struct variant {
+    const char *material; /* preset name, or NULL for KHR ior/dispersion */
+    double ior, dispersion;
+    int samples;
+    bool polarization_off, absorbing;
+    int depth;
+} variant;
+
+static const variant variants[] = {
+    {NULL, 2.42, 0.36, 3, false, false, 8}, {"n-bk7", 0, 0, 7, false, true, 12},
+    {NULL, 1.0, 0.0, 1, false, false, 8},   {NULL, 4.0, 0.0, 1, true, false, 10},
+    {"rutile", 0, 0, 5, false, false, 8},   {NULL, 2.42, 5.0, 20, true, false, 6},
+    {NULL, 1.5, 0.0, 1, false, false, 64},
+};
+
+static void run_variant(const scene_polyhedron *p, vec3 light, const variant *v, const char *what)
+{
+    fixture f;
+    vec3 c = vec3_scale(vec3_add(p->bounds_min, p->bounds_max), 0.5);
+    fixture_init(&f, p, v->ior, light, vec3_make(0, 1, 0), p->bounds_min.y - 1.0);
+    fixture_samples(&f, v->samples, NULL);
+    if (v->absorbing) {
+        f.caster.material.attenuation_distance =
+            0.3 * vec3_length(vec3_sub(p->bounds_max, p->bounds_min));
+        f.caster.material.attenuation_color[0] = 0.7;
+        f.caster.material.attenuation_color[1] = 0.5;
+        f.caster.material.attenuation_color[2] = 0.2;
+    }
+    optics_ior_model m = optics_make_khr_ior(v->ior, v->dispersion);
+    if (v->material)
+        CHECK(optics_ior_preset(v->material, &m));
+    trace_desc desc = {.scene = &f.scene,
+                       .samples = &f.samples,
+                       .ior = &m,
+                       .depth = v->depth,
+                       .polarization_off = v->polarization_off,
+                       .min_flux = v->depth > 20 ? 1e-5 : 0,
+                       .max_beams = 200000};
+    trace_result r = {0};
+    cx_diag d = {0};
+    CHECK(trace_run(&desc, &r, &d) == CX_OK);
+    if (d.status != CX_OK)
+        fprintf(stderr, "%s: %s\n", what, d.message);
+    check_result(&r, what);
+    /* planar faces near the origin: the pieces cover every beam and the flood fill finds
+     * them. Far from the origin (world coordinates resolve 1e-9 of a 1e-4 gem at 3e3) the
+     * faces are planar only to that, like float meshes, and hairline cracks appear. */
+    bool exact = vec3_length(c) < 1e3 * vec3_length(vec3_sub(p->bounds_max, p->bounds_min));
+    CHECK(!exact || r.stats.uncovered_flux <= 1e-12 * r.stats.incident_flux);
+    CHECK(!exact || r.stats.flood_fallbacks == 0);
+    if (exact &&
+        (r.stats.flood_fallbacks || r.stats.uncovered_flux > 1e-12 * r.stats.incident_flux))
+        fprintf(stderr, "%s: %ld fallbacks, uncovered %.3g\n", what, r.stats.flood_fallbacks,
+                r.stats.uncovered_flux / r.stats.incident_flux);
+    trace_result_free(&r);
+    fixture_free(&f);
+}
+
+static void shapes(void)
+{
+    const vec3 lights[] = {{0, -1, 0}, {0.5, -1, 0.2}, {1, -0.05, 0}, {-0.3, -1, -0.7}, {0, 1, 0}};
+    for (int shape = 0; shape < 6; shape++) {
+        scene_polyhedron p;
+        if (shape == 0)
+            fixture_box(&p, vec3_make(-0.5, -0.5, -0.5), vec3_make(0.5, 0.5, 0.5));
+        else if (shape == 1) /* an octahedron */
+            fixture_hull(
+                &p, (vec3[6]){{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}},
+                6);
+        else if (shape == 2) /* tiny and far from the origin */
+            random_hull(&p, 14, 1e-4, vec3_make(3e3, 1e2, -2e3));
+        else if (shape == 3) /* huge */
+            random_hull(&p, 20, 1e4, vec3_make(0, 0, 0));
+        else
+            random_hull(&p, 10 + 4 * shape, 1.0, vec3_make(0.1, 0.2, 0.3));
+        for (size_t l = 0; l < sizeof lights / sizeof lights[0]; l++)
+            for (size_t v = 0; v < sizeof variants / sizeof variants[0]; v++) {
+                char what[96];
+                snprintf(what, sizeof what, "shape %d light %zu variant %zu", shape, l, v);
+                run_variant(&p, lights[l], &variants[v], what);
+            }
+        fixture_free_poly(&p);
+    }
+}
+
+static bool same_beam(const trace_beam *a, const trace_beam *b)
+{
+    return a->sample == b->sample && a->caster == b->caster && a->batch == b->batch &&
+           a->vertex_first == b->vertex_first && a->vertex_count == b->vertex_count &&
+           a->event_first == b->event_first && a->event_count == b->event_count &&
+           a->reaches_plane == b->reaches_plane && same_point(a->dir, b->dir) &&
+           a->flux == b->flux && memcmp(a->stokes, b->stokes, sizeof a->stokes) == 0 &&
+           a->optical_path == b->optical_path;
+}
+
+static bool same_batch(const trace_batch *a, const trace_batch *b)
+{
+    return a->sample_first == b->sample_first && a->sample_count == b->sample_count &&
+           a->vertex_count == b->vertex_count && a->vertex_first == b->vertex_first &&
+           a->beam_first == b->beam_first && a->blend_convex == b->blend_convex;
+}
+
+/* trace_run twice on the same result gives the same output (storage is reused). */
+static void repeatable(void)
+{
+    scene_polyhedron p;
+    random_hull(&p, 16, 1.0, vec3_make(0, 0, 0));
+    fixture f;
+    fixture_init(&f, &p, 2.42, vec3_make(0.3, -1, 0.1), vec3_make(0, 1, 0), -2.0);
+    fixture_samples(&f, 3, NULL);
+    optics_ior_model m = optics_make_khr_ior(2.42, 0.36);
+    trace_desc desc = {.scene = &f.scene, .samples = &f.samples, .ior = &m};
+    trace_result a = {0}, b = {0};
+    cx_diag d = {0};
+    CHECK(trace_run(&desc, &a, &d) == CX_OK);
+    CHECK(trace_run(&desc, &b, &d) == CX_OK);
+    CHECK(trace_run(&desc, &b, &d) == CX_OK);
+    CHECK(a.beam_count == b.beam_count && a.batch_count == b.batch_count);
+    CHECK(a.beam_count > 0 && a.batch_count > 0);
+    if (a.beam_count == b.beam_count && a.batch_count == b.batch_count) {
+        int diff = 0;
+        for (int i = 0; i < a.beam_count; i++)
+            diff += !same_beam(&a.beams[i], &b.beams[i]);
+        for (int i = 0; i < a.batch_count; i++)
+            diff += !same_batch(&a.batches[i], &b.batches[i]);
+        CHECK(diff == 0);
+        CHECK(memcmp(a.vertices, b.vertices, sizeof *a.vertices * (size_t)a.vertex_count) == 0);
+        CHECK(memcmp(a.events, b.events, sizeof *a.events * (size_t)a.event_count) == 0);
+        CHECK(a.batch_vertex_count == b.batch_vertex_count &&
+              memcmp(a.batch_vertices, b.batch_vertices,
+                     sizeof *a.batch_vertices * (size_t)a.batch_vertex_count) == 0);
+        CHECK(a.stats.exit_flux == b.stats.exit_flux && a.stats.cutoff_flux == b.stats.cutoff_flux);
+    }
+    /* the budget cuts, and says so, and the balance still closes */
+    desc.max_beams = 10;
+    CHECK(trace_run(&desc, &b, &d) == CX_OK);
+    CHECK(b.beam_count == 10 && b.stats.cut_by_budget > 0 && b.stats.energy_error <= 1e-12);
+    trace_result_free(&a);
+    trace_result_free(&b);
+    fixture_free(&f);
+    fixture_free_poly(&p);
+}
+
+static void refusals(void)
+{
+    scene_polyhedron p;
+    fixture_box(&p, vec3_make(-1, -1, -1), vec3_make(1, 1, 1));
+    fixture f;
+    fixture_init(&f, &p, 1.5, vec3_make(0, -1, 0), vec3_make(0, 1, 0), -2.0);
+    trace_desc desc = {.scene = &f.scene, .samples = &f.samples};
+    trace_result r = {0};
+    cx_diag d = {0};
+    f.light.type = SCENE_LIGHT_POINT;
+    CHECK(trace_run(&desc, &r, &d) == CX_INPUT && strstr(d.message, "point") != NULL);
+    f.light.type = SCENE_LIGHT_DIRECTIONAL;
+    f.caster.poly.convex = false;
+    d = (cx_diag){0};
+    CHECK(trace_run(&desc, &r, &d) == CX_INPUT && strstr(d.message, "convex") != NULL);
+    f.caster.poly.convex = true;
+    CHECK(!trace_needs_dispersion(&f.scene, NULL));
+    f.caster.material.dispersion = 0.5;
+    CHECK(trace_needs_dispersion(&f.scene, NULL));
+    trace_result_free(&r);
+    fixture_free(&f);
+    fixture_free_poly(&p);
+}
+
+static bool is_model(const char *name)
+{
+    size_t n = strlen(name);
+    return (n > 5 && strcmp(name + n - 5, ".gltf") == 0) ||
+           (n > 4 && strcmp(name + n - 4, ".glb") == 0);
+}
+
+/* Every model in models/ under several lights closes its energy balance. */
+static void models(const char *dir)
+{
+    DIR *dp = opendir(dir);
+    CHECK(dp != NULL);
+    if (!dp)
+        return;
+    int traced = 0;
+    struct dirent *e;
+    const vec3 lights[] = {{0, -1, 0}, {0.5, -0.866, 0}, {0.2, -0.5, 0.7}, {-0.9, -0.1, 0.3}};
+    while ((e = readdir(dp)) != NULL) {
+        if (!is_model(e->d_name))
+            continue;
+        char path[1024];
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        scene s;
+        cx_diag d = {0};
+        if (scene_load(path, &(scene_load_desc){0}, &s, &d) != CX_OK) {
+            diag_print(&d);
+            CHECK(!"model loads");
+            continue;
+        }
+        optics_samples sm;
+        CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = 3}, &d) == CX_OK);
+        for (size_t l = 0; l < sizeof lights / sizeof lights[0]; l++) {
+            CHECK(scene_set_light_direction(&s, lights[l], &d) == CX_OK);
+            trace_result r = {0};
+            trace_desc desc = {.scene = &s, .samples = &sm};
+            cx_diag td = {0};
+            cx_status st = trace_run(&desc, &r, &td);
+            if (st == CX_OK) {
+                check_result(&r, path);
+                traced++;
+            } else {
+                printf("%s: not traced: %s\n", e->d_name, td.message);
+                CHECK(st == CX_INPUT);
+            }
+            trace_result_free(&r);
+        }
+        optics_samples_deinit(&sm);
+        scene_free(&s);
+    }
+    closedir(dp);
+    CHECK(traced > 0);
+    printf("models: %d traces balanced\n", traced);
+}
+
+int main(int argc, char **argv)
+{
+    shapes();
+    repeatable();
+    refusals();
+    if (argc > 1)
+        models(argv[1]);
+    return check_finish();
+}
