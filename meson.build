@@ -43,6 +43,7 @@ subdir('src/common')
 subdir('src/scene')
 subdir('src/optics')
 subdir('src/trace')
+subdir('src/mc')
 subdir('shaders')
 subdir('src/io')
 subdir('src/gpu')
@@ -51,6 +52,6 @@ subdir('src/cli')
 caustics_exe = executable('caustics', cli_sources,
   include_directories : src_inc,
   c_args : cli_c_args,
-  dependencies : [common_dep, scene_dep, optics_dep, trace_dep, io_dep, gpu_dep, view_dep])
+  dependencies : [common_dep, scene_dep, optics_dep, trace_dep, io_dep, gpu_dep, view_dep, mc_dep])
 subdir('tools')
 subdir('tests')

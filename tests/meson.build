@@ -7,6 +7,7 @@ models_dir = meson.project_source_root() / 'models'
 subdir('scene')
 subdir('optics')
 subdir('trace')
+subdir('mc')
 subdir('sweep')
 subdir('gpu')
 subdir('cli')

@@ -24,6 +24,7 @@ int cli_bench(int argc, char **argv);
 int cli_view(int argc, char **argv);
 int cli_bench_trace(int argc, char **argv);
 int cli_bench_render(int argc, char **argv);
+int cli_mc(int argc, char **argv);
 
 /* Scene overrides given on the command line; zero = none. */
 typedef struct cli_scene_opts {

@@ -17,6 +17,7 @@ static const cli_command commands[] = {
     {"render", cli_render, "render the caustic on the plane to a PNG (headless Vulkan)"},
     {"view", cli_view, "open the interactive viewer"},
     {"bench", cli_bench, "print timings of the tracer and the renderer"},
+    {"mc", cli_mc, "spectral Monte Carlo reference image of the caustic (CPU)"},
 };
 
 static void print_usage(FILE *out)
