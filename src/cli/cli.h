@@ -14,6 +14,7 @@
 #include "common/vec3.h"
 #include "optics/optics.h"
 #include "scene/scene.h"
+#include "trace/trace.h"
 
 #define CLI_DEFAULT_SCENE "models/brilliant.gltf"
 
@@ -53,6 +54,31 @@ cx_status cli_load_scene(const cli_scene_opts *o, scene *s, cx_diag *d);
 optics_ior_model cli_caster_ior(const cli_scene_opts *o, const scene_caster *c);
 /* Path of the default scene: next to the executable's source tree, or the installed copy. */
 const char *cli_default_scene_path(void);
+
+/* Tracer options shared by every command that traces (--wavelengths, --lambdas, --depth,
+ * --min-flux, --polarization, --max-beams); zero = defaults. */
+typedef struct cli_trace_opts {
+    long wavelengths;      /* 0 → 3 */
+    int lambda_count;
+    double *lambdas;       /* --lambdas, owned: cli_trace_opts_free */
+    long depth;            /* 0 → TRACE_DEFAULT_DEPTH */
+    bool has_min_flux;
+    double min_flux;       /* 0 = no cut-off */
+    bool polarization_off;
+    long max_beams;        /* 0 → TRACE_DEFAULT_MAX_BEAMS */
+} cli_trace_opts;
+
+/* As cli_scene_option, for the tracer options. */
+int cli_trace_option(cli_trace_opts *o, int argc, char **argv, int *i, cx_diag *d);
+const char *cli_trace_options_help(void);
+void cli_trace_opts_free(cli_trace_opts *o);
+/* The per-caster n(λ) models after the overrides ([caster_count], caller frees). */
+cx_status cli_caster_iors(const cli_scene_opts *o, const scene *s, optics_ior_model **iors,
+                          cx_diag *d);
+/* The samples to trace: --lambdas as given, else N spread ones, or one when nothing in the
+ * scene depends on the wavelength (DESIGN §9); and the trace_desc for them. */
+cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optics_ior_model *iors,
+                            optics_samples *samples, trace_desc *desc, cx_diag *d);
 
 /* Strict number parsing: the whole string, finite, within [lo, hi]. `what` names the option. */
 cx_status cli_parse_double(const char *s, double lo, double hi, const char *what, double *out,

@@ -196,3 +196,122 @@ optics_ior_model cli_caster_ior(const cli_scene_opts *o, const scene_caster *c)
     double disp = o->has_dispersion ? o->dispersion : c->material.dispersion;
     return optics_make_khr_ior(n_d, disp);
 }
+
+/* ---- tracer options -------------------------------------------------------------------- */
+
+/* A comma-separated list of increasing wavelengths within 380–780 nm, any length. */
+static cx_status parse_lambdas(cli_trace_opts *o, const char *v, cx_diag *d)
+{
+    int n = 1;
+    for (const char *p = v; *p; p++)
+        n += *p == ',';
+    if (n > OPTICS_MAX_SAMPLES)
+        return diag_fail(d, CX_INPUT, "--lambdas: more than %d wavelengths", OPTICS_MAX_SAMPLES);
+    free(o->lambdas);
+    o->lambda_count = 0;
+    o->lambdas = malloc(sizeof *o->lambdas * (size_t)n);
+    if (!o->lambdas)
+        return diag_fail(d, CX_RUNTIME, "out of memory");
+    if (cli_parse_doubles(v, n, "--lambdas", o->lambdas, d) != CX_OK)
+        return d->status;
+    for (int k = 0; k < n; k++)
+        if (o->lambdas[k] < OPTICS_LAMBDA_MIN_NM || o->lambdas[k] > OPTICS_LAMBDA_MAX_NM ||
+            (k > 0 && !(o->lambdas[k] > o->lambdas[k - 1])))
+            return diag_fail(d, CX_INPUT, "--lambdas: '%s' is not increasing within %g..%g nm",
+                             v, OPTICS_LAMBDA_MIN_NM, OPTICS_LAMBDA_MAX_NM);
+    o->lambda_count = n;
+    return CX_OK;
+}
+
+static cx_status parse_trace_value(cli_trace_opts *o, const char *a, const char *v, cx_diag *d)
+{
+    if (strcmp(a, "--wavelengths") == 0)
+        return cli_parse_int(v, 1, OPTICS_MAX_SAMPLES, a, &o->wavelengths, d);
+    if (strcmp(a, "--lambdas") == 0)
+        return parse_lambdas(o, v, d);
+    if (strcmp(a, "--depth") == 0)
+        return cli_parse_int(v, 1, TRACE_MAX_DEPTH, a, &o->depth, d);
+    if (strcmp(a, "--min-flux") == 0) {
+        o->has_min_flux = true;
+        return cli_parse_double(v, 0.0, 1.0, a, &o->min_flux, d);
+    }
+    if (strcmp(a, "--max-beams") == 0)
+        return cli_parse_int(v, 1, 50000000, a, &o->max_beams, d);
+    if (strcmp(v, "on") != 0 && strcmp(v, "off") != 0) /* --polarization */
+        return diag_fail(d, CX_INPUT, "--polarization: '%s' is neither on nor off", v);
+    o->polarization_off = strcmp(v, "off") == 0;
+    return CX_OK;
+}
+
+int cli_trace_option(cli_trace_opts *o, int argc, char **argv, int *i, cx_diag *d)
+{
+    static const char *const names[] = {"--wavelengths", "--lambdas",       "--depth",
+                                        "--min-flux",    "--polarization", "--max-beams"};
+    const char *a = argv[*i], *v = NULL;
+    bool known = false;
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
+        known = known || strcmp(a, names[k]) == 0;
+    if (!known)
+        return 0;
+    if (cli_option_value(argc, argv, i, &v, d) != CX_OK || parse_trace_value(o, a, v, d) != CX_OK)
+        return -1;
+    return 1;
+}
+
+const char *cli_trace_options_help(void)
+{
+    static char help[1024];
+    if (!help[0])
+        snprintf(help, sizeof help,
+                 "  --wavelengths N      N wavelength samples spread over 380-780 nm (default 3);\n"
+                 "                       one is traced when nothing depends on the wavelength\n"
+                 "  --lambdas L1,L2,...  explicit wavelengths in nm, increasing, 380..780\n"
+                 "  --depth D            interactions inside per path, 1..%d (default %d)\n"
+                 "  --min-flux F         cut beams under F x incident flux, 0..1 (default %g;\n"
+                 "                       0 = no cut-off)\n"
+                 "  --polarization on|off  track Stokes vectors (on, default) or use unpolarised\n"
+                 "                       Fresnel averages\n"
+                 "  --max-beams N        exit-beam budget (default %ld); what it cuts is counted\n",
+                 TRACE_MAX_DEPTH, TRACE_DEFAULT_DEPTH, TRACE_DEFAULT_MIN_FLUX,
+                 (long)TRACE_DEFAULT_MAX_BEAMS);
+    return help;
+}
+
+void cli_trace_opts_free(cli_trace_opts *o)
+{
+    free(o->lambdas);
+    *o = (cli_trace_opts){0};
+}
+
+cx_status cli_caster_iors(const cli_scene_opts *o, const scene *s, optics_ior_model **iors,
+                          cx_diag *d)
+{
+    *iors = calloc(s->caster_count > 0 ? (size_t)s->caster_count : 1, sizeof **iors);
+    if (!*iors)
+        return diag_fail(d, CX_RUNTIME, "out of memory");
+    for (int k = 0; k < s->caster_count; k++)
+        (*iors)[k] = cli_caster_ior(o, &s->casters[k]);
+    return CX_OK;
+}
+
+cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optics_ior_model *iors,
+                            optics_samples *samples, trace_desc *desc, cx_diag *d)
+{
+    optics_samples_desc sd = {.count = o->wavelengths ? (int)o->wavelengths : 3};
+    if (o->lambda_count > 0)
+        sd = (optics_samples_desc){.count = o->lambda_count, .lambdas = o->lambdas};
+    else if (!trace_needs_dispersion(s, iors))
+        sd = (optics_samples_desc){.count = 1};
+    if (optics_samples_init(samples, &sd, d) != CX_OK)
+        return d->status;
+    *desc = (trace_desc){
+        .scene = s,
+        .samples = samples,
+        .ior = iors,
+        .depth = (int)o->depth,
+        .min_flux = !o->has_min_flux ? 0.0 : o->min_flux > 0.0 ? o->min_flux : -1.0,
+        .polarization_off = o->polarization_off,
+        .max_beams = o->max_beams,
+    };
+    return CX_OK;
+}

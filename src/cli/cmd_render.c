@@ -19,11 +19,7 @@ typedef struct render_opts {
     double extent[4];
     gpu_integrate integrate;
     int blend_k;
-    int wavelengths;
-    int lambda_count;
-    double lambdas[OPTICS_MAX_SAMPLES];
-    int depth;
-    double min_flux;
+    cli_trace_opts trace;
     bool direct_off;
     io_tonemap tonemap;
     bool has_device;
@@ -42,15 +38,12 @@ static void print_help(FILE *out)
             "  --width W --height H image size, 1..16384 (default %dx%d)\n"
             "  --extent X0,Z0,X1,Z1 plane region (default: fitted to the caustic and shadow)\n"
             "  --integrate MODE     analytic (default), discrete, or blend:K\n"
-            "  --wavelengths N      wavelength samples (default 3; 1 without dispersion)\n"
-            "  --lambdas L1,L2,...  explicit wavelengths in nm, increasing, 380..780\n"
-            "  --depth D            interactions per path (default %d)\n"
-            "  --min-flux F         relative flux cut-off (default %g; < 0: none)\n"
             "  --direct on|off      direct light and the casters' shadow (default on)\n"
-            "  --exposure EV|auto   PNG exposure in stops, or auto (default)\n"
-            "  --device N           Vulkan device index (default: first discrete GPU)\n%s",
-            CLI_DEFAULT_SCENE, GPU_DEFAULT_WIDTH, GPU_DEFAULT_HEIGHT, TRACE_DEFAULT_DEPTH,
-            TRACE_DEFAULT_MIN_FLUX, cli_scene_options_help());
+            "  --exposure EV|auto   PNG exposure in stops, or auto (default: the median\n"
+            "                       luminance to mid grey, highlights rolled off)\n"
+            "  --device N           Vulkan device index (default: first discrete GPU)\n%s%s",
+            CLI_DEFAULT_SCENE, GPU_DEFAULT_WIDTH, GPU_DEFAULT_HEIGHT, cli_trace_options_help(),
+            cli_scene_options_help());
 }
 
 /* ---- options -------------------------------------------------------------------------- */
@@ -70,24 +63,6 @@ static cx_status parse_integrate(const char *v, render_opts *o, cx_diag *d)
     } else {
         return diag_fail(d, CX_INPUT, "--integrate: '%s' is not analytic, discrete or blend:K", v);
     }
-    return CX_OK;
-}
-
-static cx_status parse_lambdas(const char *v, render_opts *o, cx_diag *d)
-{
-    int n = 1;
-    for (const char *c = v; *c; c++)
-        n += *c == ',';
-    if (n > OPTICS_MAX_SAMPLES)
-        return diag_fail(d, CX_INPUT, "--lambdas: more than %d wavelengths", OPTICS_MAX_SAMPLES);
-    if (cli_parse_doubles(v, n, "--lambdas", o->lambdas, d) != CX_OK)
-        return d->status;
-    for (int k = 0; k < n; k++)
-        if (o->lambdas[k] < OPTICS_LAMBDA_MIN_NM || o->lambdas[k] > OPTICS_LAMBDA_MAX_NM ||
-            (k > 0 && !(o->lambdas[k] > o->lambdas[k - 1])))
-            return diag_fail(d, CX_INPUT, "--lambdas: '%s' is not increasing within %g..%g nm",
-                             v, OPTICS_LAMBDA_MIN_NM, OPTICS_LAMBDA_MAX_NM);
-    o->lambda_count = n;
     return CX_OK;
 }
 
@@ -129,7 +104,7 @@ static cx_status parse_int_option(const char *v, const char *what, long lo, long
 
 static const char *const valued_options[] = {
     "-o", "--pfm", "--exr", "--stats", "--width", "--height", "--extent", "--integrate",
-    "--wavelengths", "--lambdas", "--depth", "--min-flux", "--direct", "--exposure", "--device",
+    "--direct", "--exposure", "--device",
 };
 
 static bool is_valued_option(const char *arg)
@@ -166,14 +141,6 @@ static cx_status parse_valued(const char *arg, const char *v, render_opts *o, cx
         return parse_extent(v, o, d);
     if (!strcmp(arg, "--integrate"))
         return parse_integrate(v, o, d);
-    if (!strcmp(arg, "--wavelengths"))
-        return parse_int_option(v, arg, 1, OPTICS_MAX_SAMPLES, &o->wavelengths, d);
-    if (!strcmp(arg, "--lambdas"))
-        return parse_lambdas(v, o, d);
-    if (!strcmp(arg, "--depth"))
-        return parse_int_option(v, arg, 1, 1024, &o->depth, d);
-    if (!strcmp(arg, "--min-flux"))
-        return cli_parse_double(v, -1.0, 1.0, arg, &o->min_flux, d);
     if (!strcmp(arg, "--direct"))
         return parse_switch(v, arg, &o->direct_off, d);
     if (!strcmp(arg, "--exposure"))
@@ -187,6 +154,8 @@ static cx_status parse_args(int argc, char **argv, render_opts *o, cx_diag *d)
     *o = (render_opts){.tonemap = {.auto_exposure = true}};
     for (int i = 1; i < argc; i++) {
         int r = cli_scene_option(&o->scene, argc, argv, &i, d);
+        if (r == 0)
+            r = cli_trace_option(&o->trace, argc, argv, &i, d);
         if (r < 0)
             return d->status;
         if (r > 0)
@@ -231,32 +200,13 @@ typedef struct render_run {
     double trace_ms, total_ms;
 } render_run;
 
-/* One sample when nothing depends on the wavelength (DESIGN §9), else N or --lambdas. */
-static cx_status make_samples(const render_opts *o, render_run *r, cx_diag *d)
-{
-    bool dispersive = trace_needs_dispersion(&r->scene, r->iors);
-    optics_samples_desc desc = {.count = o->wavelengths ? o->wavelengths : 3};
-    if (o->lambda_count > 0)
-        desc = (optics_samples_desc){.count = o->lambda_count, .lambdas = o->lambdas};
-    if (!dispersive)
-        desc = (optics_samples_desc){.count = 1};
-    return optics_samples_init(&r->samples, &desc, d);
-}
-
 static cx_status trace_scene(const render_opts *o, render_run *r, cx_diag *d)
 {
-    if (cli_load_scene(&o->scene, &r->scene, d) != CX_OK)
+    trace_desc desc;
+    if (cli_load_scene(&o->scene, &r->scene, d) != CX_OK ||
+        cli_caster_iors(&o->scene, &r->scene, &r->iors, d) != CX_OK ||
+        cli_trace_prepare(&o->trace, &r->scene, r->iors, &r->samples, &desc, d) != CX_OK)
         return d->status;
-    int n = r->scene.caster_count;
-    r->iors = calloc(n > 0 ? (size_t)n : 1, sizeof *r->iors);
-    if (!r->iors)
-        return diag_fail(d, CX_RUNTIME, "out of memory");
-    for (int k = 0; k < n; k++)
-        r->iors[k] = cli_caster_ior(&o->scene, &r->scene.casters[k]);
-    if (make_samples(o, r, d) != CX_OK)
-        return d->status;
-    trace_desc desc = {.scene = &r->scene, .samples = &r->samples, .ior = r->iors,
-                       .depth = o->depth, .min_flux = o->min_flux};
     double t0 = now_ms();
     cx_status s = trace_run(&desc, &r->trace, d);
     r->trace_ms = now_ms() - t0;
@@ -371,6 +321,7 @@ int cli_render(int argc, char **argv)
     render_opts o;
     cx_diag d = {0};
     if (parse_args(argc, argv, &o, &d) != CX_OK) {
+        cli_trace_opts_free(&o.trace);
         diag_print(&d);
         return d.status;
     }
@@ -386,6 +337,7 @@ int cli_render(int argc, char **argv)
     if (s == CX_OK && o.stats)
         s = write_stats(o.stats, &o, &r, &d);
     run_free(&r);
+    cli_trace_opts_free(&o.trace);
     if (s != CX_OK) {
         diag_print(&d);
         return s;

@@ -10,13 +10,7 @@
 
 typedef struct trace_opts {
     cli_scene_opts scene;
-    long wavelengths; /* 0 → 3 */
-    double *lambdas;  /* --lambdas, owned */
-    int lambda_count;
-    long depth;      /* 0 → default */
-    double min_flux; /* 0 → default, < 0 → none */
-    bool polarization_off;
-    long max_beams; /* 0 → default */
+    cli_trace_opts trace;
     bool json;
     const char *beams_path;
 } trace_opts;
@@ -27,85 +21,22 @@ static void print_help(void)
            "Runs the exact CPU beam tracer (directional light, convex casters) and prints its\n"
            "beam counts and energy balance: incident = exit + absorbed + cut off.\n\n"
            "  --json               one JSON object on stdout instead of the summary\n"
-           "  --wavelengths N      N wavelength samples spread over 380-780 nm (default 3);\n"
-           "                       one sample is traced when nothing depends on wavelength\n"
-           "  --lambdas L1,L2,...  explicit wavelengths in nm (increasing), all traced\n"
-           "  --depth D            interactions inside per path, 1..%d (default %d)\n"
-           "  --min-flux F         cut beams under F x incident flux, 0..1 (default %g;\n"
-           "                       0 = no cut-off)\n"
-           "  --polarization on|off  track Stokes vectors (on, default) or use unpolarised\n"
-           "                       Fresnel averages\n"
-           "  --max-beams N        exit-beam budget (default %ld); what it cuts is counted\n"
            "  --beams FILE         write every exit beam as a JSON array to FILE\n"
-           "%s",
-           TRACE_MAX_DEPTH, TRACE_DEFAULT_DEPTH, TRACE_DEFAULT_MIN_FLUX, TRACE_DEFAULT_MAX_BEAMS,
-           cli_scene_options_help());
+           "%s%s",
+           cli_trace_options_help(), cli_scene_options_help());
 }
 
-/* A comma-separated list of any length. */
-static cx_status parse_lambdas(trace_opts *o, const char *v, cx_diag *d)
-{
-    int n = 1;
-    for (const char *p = v; *p; p++)
-        n += *p == ',';
-    if (n > OPTICS_MAX_SAMPLES)
-        return diag_fail(d, CX_INPUT, "--lambdas: more than %d wavelengths", OPTICS_MAX_SAMPLES);
-    free(o->lambdas);
-    o->lambdas = malloc(sizeof *o->lambdas * (size_t)n);
-    if (!o->lambdas)
-        return diag_fail(d, CX_RUNTIME, "out of memory");
-    o->lambda_count = n;
-    return cli_parse_doubles(v, n, "--lambdas", o->lambdas, d);
-}
-
-static cx_status parse_polarization(trace_opts *o, const char *v, cx_diag *d)
-{
-    if (strcmp(v, "on") == 0 || strcmp(v, "off") == 0) {
-        o->polarization_off = strcmp(v, "off") == 0;
-        return CX_OK;
-    }
-    return diag_fail(d, CX_INPUT, "--polarization: '%s' is neither on nor off", v);
-}
-
-static cx_status parse_min_flux(trace_opts *o, const char *v, cx_diag *d)
-{
-    double f;
-    if (cli_parse_double(v, 0.0, 1.0, "--min-flux", &f, d) != CX_OK)
-        return d->status;
-    o->min_flux = f > 0.0 ? f : -1.0;
-    return CX_OK;
-}
-
-/* One trace option at argv[*i] (with its value); CX_INPUT for an unknown one. */
+/* One option of trace's own at argv[*i] (with its value); CX_INPUT for an unknown one. */
 static cx_status parse_option(trace_opts *o, int argc, char **argv, int *i, cx_diag *d)
 {
-    const char *a = argv[*i], *v = NULL;
+    const char *a = argv[*i];
     if (strcmp(a, "--json") == 0) {
         o->json = true;
         return CX_OK;
     }
-    bool known = strcmp(a, "--wavelengths") == 0 || strcmp(a, "--lambdas") == 0 ||
-                 strcmp(a, "--depth") == 0 || strcmp(a, "--min-flux") == 0 ||
-                 strcmp(a, "--polarization") == 0 || strcmp(a, "--max-beams") == 0 ||
-                 strcmp(a, "--beams") == 0;
-    if (!known)
+    if (strcmp(a, "--beams") != 0)
         return diag_fail(d, CX_INPUT, "trace: unknown option '%s' (try caustics trace --help)", a);
-    if (cli_option_value(argc, argv, i, &v, d) != CX_OK)
-        return d->status;
-    if (strcmp(a, "--wavelengths") == 0)
-        return cli_parse_int(v, 1, OPTICS_MAX_SAMPLES, a, &o->wavelengths, d);
-    if (strcmp(a, "--lambdas") == 0)
-        return parse_lambdas(o, v, d);
-    if (strcmp(a, "--depth") == 0)
-        return cli_parse_int(v, 1, TRACE_MAX_DEPTH, a, &o->depth, d);
-    if (strcmp(a, "--min-flux") == 0)
-        return parse_min_flux(o, v, d);
-    if (strcmp(a, "--polarization") == 0)
-        return parse_polarization(o, v, d);
-    if (strcmp(a, "--max-beams") == 0)
-        return cli_parse_int(v, 1, 50000000, a, &o->max_beams, d);
-    o->beams_path = v;
-    return CX_OK;
+    return cli_option_value(argc, argv, i, &o->beams_path, d);
 }
 
 /* Returns 1 when --help was asked, 0 to go on, -1 on a bad argument (d filled). */
@@ -115,6 +46,8 @@ static int parse_args(trace_opts *o, int argc, char **argv, cx_diag *d)
         if (cli_is_help(argv[i]))
             return 1;
         int shared = cli_scene_option(&o->scene, argc, argv, &i, d);
+        if (shared == 0)
+            shared = cli_trace_option(&o->trace, argc, argv, &i, d);
         if (shared < 0)
             return -1;
         if (shared > 0)
@@ -132,20 +65,6 @@ static int parse_args(trace_opts *o, int argc, char **argv, cx_diag *d)
             return -1;
     }
     return 0;
-}
-
-/* Samples: explicit --lambdas as given; else N spread ones, or one when nothing in the scene
- * depends on the wavelength (DESIGN §9). */
-static cx_status make_samples(const trace_opts *o, bool dispersive, optics_samples *out, cx_diag *d)
-{
-    optics_samples_desc desc = {.spectrum = OPTICS_SPECTRUM_D65};
-    if (o->lambdas) {
-        desc.count = o->lambda_count;
-        desc.lambdas = o->lambdas;
-    } else {
-        desc.count = dispersive ? (o->wavelengths > 0 ? (int)o->wavelengths : 3) : 1;
-    }
-    return optics_samples_init(out, &desc, d);
 }
 
 static void write_json(const trace_opts *o, const optics_samples *sm, const trace_result *r,
@@ -171,10 +90,9 @@ static void write_json(const trace_opts *o, const optics_samples *sm, const trac
     json_array_end(&w);
     json_kv_int(&w, "requested_samples", requested);
     json_kv_int(&w, "traced_samples", st->traced_samples);
-    json_kv_int(&w, "depth", o->depth > 0 ? o->depth : TRACE_DEFAULT_DEPTH);
-    json_kv_number(&w, "min_flux",
-                   o->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : fmax(o->min_flux, 0.0));
-    json_kv_string(&w, "polarization", o->polarization_off ? "off" : "on");
+    json_kv_int(&w, "depth", o->trace.depth > 0 ? o->trace.depth : TRACE_DEFAULT_DEPTH);
+    json_kv_number(&w, "min_flux", o->trace.has_min_flux ? o->trace.min_flux : TRACE_DEFAULT_MIN_FLUX);
+    json_kv_string(&w, "polarization", o->trace.polarization_off ? "off" : "on");
     json_kv_int(&w, "cut_by_depth", st->cut_by_depth);
     json_kv_int(&w, "cut_by_flux", st->cut_by_flux);
     json_kv_int(&w, "cut_by_budget", st->cut_by_budget);
@@ -198,7 +116,8 @@ static void print_summary(const trace_opts *o, const scene *s, const optics_samp
         printf(" %.1f", sm->lambda_nm[k]);
     printf("%s nm\n", sm->count > 8 ? " ..." : "");
     printf("beams: %ld in %ld batches (depth %ld, polarization %s)\n", st->beams, st->batches,
-           o->depth > 0 ? o->depth : TRACE_DEFAULT_DEPTH, o->polarization_off ? "off" : "on");
+           o->trace.depth > 0 ? o->trace.depth : TRACE_DEFAULT_DEPTH,
+           o->trace.polarization_off ? "off" : "on");
     printf("flux: incident %.9g = exit %.9g (plane %.9g) + absorbed %.9g + cut off %.9g\n",
            st->incident_flux, st->exit_flux, st->plane_flux, st->absorbed_flux, st->cutoff_flux);
     printf("energy error: %.3g (relative)\n", st->energy_error);
@@ -252,31 +171,20 @@ static cx_status write_beams(const char *file, const trace_result *r, const opti
 
 static cx_status run_trace(const trace_opts *o, const scene *s, cx_diag *d)
 {
-    optics_ior_model *iors =
-        malloc(sizeof *iors * (size_t)(s->caster_count > 0 ? s->caster_count : 1));
-    if (!iors)
-        return diag_fail(d, CX_RUNTIME, "out of memory");
-    for (int c = 0; c < s->caster_count; c++)
-        iors[c] = cli_caster_ior(&o->scene, &s->casters[c]);
+    optics_ior_model *iors = NULL;
     optics_samples sm = {0};
     trace_result r = {0};
-    int requested = o->lambdas ? o->lambda_count : (o->wavelengths > 0 ? (int)o->wavelengths : 3);
-    if (make_samples(o, trace_needs_dispersion(s, iors), &sm, d) == CX_OK) {
-        trace_desc desc = {.scene = s,
-                           .samples = &sm,
-                           .ior = iors,
-                           .depth = (int)o->depth,
-                           .min_flux = o->min_flux,
-                           .polarization_off = o->polarization_off,
-                           .max_beams = o->max_beams};
-        if (trace_run(&desc, &r, d) == CX_OK) {
-            if (o->json)
-                write_json(o, &sm, &r, requested);
-            else
-                print_summary(o, s, &sm, &r, requested);
-            if (o->beams_path)
-                write_beams(o->beams_path, &r, &sm, d);
-        }
+    trace_desc desc;
+    const cli_trace_opts *t = &o->trace;
+    int requested = t->lambda_count ? t->lambda_count : t->wavelengths ? (int)t->wavelengths : 3;
+    if (cli_caster_iors(&o->scene, s, &iors, d) == CX_OK &&
+        cli_trace_prepare(t, s, iors, &sm, &desc, d) == CX_OK && trace_run(&desc, &r, d) == CX_OK) {
+        if (o->json)
+            write_json(o, &sm, &r, requested);
+        else
+            print_summary(o, s, &sm, &r, requested);
+        if (o->beams_path)
+            write_beams(o->beams_path, &r, &sm, d);
     }
     trace_result_free(&r);
     optics_samples_deinit(&sm);
@@ -290,7 +198,7 @@ int cli_trace(int argc, char **argv)
     cx_diag d = {0};
     int parsed = parse_args(&o, argc, argv, &d);
     if (parsed != 0) {
-        free(o.lambdas);
+        cli_trace_opts_free(&o.trace);
         if (parsed > 0) {
             print_help();
             return 0;
@@ -303,7 +211,7 @@ int cli_trace(int argc, char **argv)
         run_trace(&o, &s, &d);
         scene_free(&s);
     }
-    free(o.lambdas);
+    cli_trace_opts_free(&o.trace);
     if (d.status != CX_OK)
         diag_print(&d);
     return d.status;
