@@ -81,14 +81,10 @@ typedef struct mc_image {
 cx_status mc_run(const mc_desc *desc, mc_image *out, cx_diag *d);
 void mc_image_free(mc_image *img);
 
-/* Volume absorption of a material at one wavelength, per world unit (0 = none).
- * KHR_materials_volume gives the transmittance after a path x per linear RGB channel as
- * attenuationColor_c^(x / attenuationDistance), i.e. κ_c = −ln(colour_c) / distance. RGB does
- * not determine a spectrum; the mapping used here blends the channels' κ_c with the weights
- * max(0, rgb_c(λ)) of the linear sRGB coordinates of monochromatic light at λ (CIE 1931
- * 2°), so a pure red attenuation colour absorbs where the red primary's coordinate is large.
- * A grey colour (all κ_c equal) gives that κ at every λ exactly. Colours are clamped to
- * [1e-30, 1]; a non-positive or infinite distance means no absorption. */
+/* Volume absorption of a material at one wavelength, per world unit (0 = none): the
+ * KHR_materials_volume law κ_c = −ln(attenuationColor_c) / attenuationDistance turned into a
+ * spectrum by optics_attenuation_coefficient — the same mapping the beam tracer uses, so the
+ * two references absorb alike. */
 double mc_attenuation_coefficient(const scene_material *m, double lambda_nm);
 
 #endif

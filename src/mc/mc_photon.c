@@ -64,38 +64,15 @@ static int search_cdf(const double *cdf, int n, double u)
 
 /* ---- absorption ------------------------------------------------------------------------ */
 
-/* κ_c = −ln(colour_c) / distance per linear RGB channel; false when nothing absorbs. */
 static bool channel_kappas(const scene_material *m, double k[3])
 {
-    double dist = m->attenuation_distance;
-    if (!(dist > 0.0) || !isfinite(dist))
-        return false;
-    bool any = false;
-    for (int c = 0; c < 3; c++) {
-        double col = m->attenuation_color[c];
-        col = isfinite(col) ? fmin(fmax(col, 1e-30), 1.0) : 1.0;
-        k[c] = -log(col) / dist;
-        any = any || k[c] > 0.0;
-    }
-    return any;
+    return optics_attenuation_channels(m->attenuation_color, m->attenuation_distance, k);
 }
 
 double mc_attenuation_coefficient(const scene_material *m, double lambda_nm)
 {
     double k[3];
-    if (!channel_kappas(m, k))
-        return 0.0;
-    if (k[0] == k[1] && k[1] == k[2])
-        return k[0];
-    double xyz[3], rgb[3], wsum = 0.0, kappa = 0.0;
-    optics_cmf(lambda_nm, xyz);
-    optics_xyz_to_linear_srgb(xyz, rgb);
-    for (int c = 0; c < 3; c++) {
-        double wc = fmax(rgb[c], 0.0);
-        wsum += wc;
-        kappa += wc * k[c];
-    }
-    return wsum > 0.0 ? kappa / wsum : (k[0] + k[1] + k[2]) / 3.0;
+    return channel_kappas(m, k) ? optics_attenuation_coefficient(k, lambda_nm) : 0.0;
 }
 
 /* ---- wavelengths ----------------------------------------------------------------------- */

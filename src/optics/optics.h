@@ -96,6 +96,17 @@ optics_stokes optics_mueller_apply(const optics_mueller *m, optics_stokes s);
 optics_stokes optics_stokes_rotate(optics_stokes s, double phi);
 optics_stokes optics_stokes_unpolarized(double flux);
 
+/* ---- absorption (KHR_materials_volume) ------------------------------------------------ */
+
+/* After a path x inside, the transmittance is attenuationColor^(x / distance) per linear RGB
+ * channel, so κ_c = −ln(colour_c) / distance. Colours are clamped to [1e-30, 1] (no gain;
+ * black stays finite). Returns false when nothing absorbs (distance infinite, colour white). */
+bool optics_attenuation_channels(const double color[3], double distance, double kappa[3]);
+/* κ(λ) from the channels' κ. An approximation, since RGB does not determine a spectrum: the
+ * channels blended with the weights of the linear sRGB coordinates of monochromatic light at
+ * λ, negative lobes clamped to 0. A grey attenuation is exact: its common κ at every λ. */
+double optics_attenuation_coefficient(const double kappa[3], double lambda_nm);
+
 /* ---- spectra and colour --------------------------------------------------------------- */
 
 typedef enum optics_spectrum {

@@ -36,43 +36,16 @@ static optics_ior_model caster_ior(const trace_desc *desc, int c)
     return optics_make_khr_ior(m->ior, m->dispersion);
 }
 
-/* KHR_materials_volume: after a path x the transmittance is attenuationColor^(x / distance)
- * per RGB channel, so κ_c = −ln(colour_c) / distance. Colours are clamped to [1e-30, 1]
- * (no gain; black stays finite). Returns false when there is no attenuation. */
 static bool channel_kappas(const scene_material *m, double k[3])
 {
-    double dist = m->attenuation_distance;
-    if (!(dist > 0.0) || !isfinite(dist))
-        return false;
-    bool any = false;
-    for (int c = 0; c < 3; c++) {
-        double col = m->attenuation_color[c];
-        col = isfinite(col) ? fmin(fmax(col, 1e-30), 1.0) : 1.0;
-        k[c] = -log(col) / dist;
-        any = any || k[c] > 0.0;
-    }
-    return any;
+    return optics_attenuation_channels(m->attenuation_color, m->attenuation_distance, k);
 }
 
-/* κ at one wavelength. An approximation (RGB does not determine a spectrum): the channels'
- * κ blended with the weights of the linear sRGB coordinates of monochromatic light at λ,
- * negative lobes clamped to 0. A grey attenuation is exact: κ(λ) is its common κ. */
+/* κ at one wavelength (optics_attenuation_coefficient says how RGB becomes a spectrum). */
 static double attenuation_kappa(const scene_material *m, double lambda_nm)
 {
     double k[3];
-    if (!channel_kappas(m, k))
-        return 0.0;
-    if (k[0] == k[1] && k[1] == k[2])
-        return k[0];
-    double xyz[3], rgb[3], w = 0.0, kappa = 0.0;
-    optics_cmf(lambda_nm, xyz);
-    optics_xyz_to_linear_srgb(xyz, rgb);
-    for (int c = 0; c < 3; c++) {
-        double wc = fmax(rgb[c], 0.0);
-        w += wc;
-        kappa += wc * k[c];
-    }
-    return w > 0.0 ? kappa / w : (k[0] + k[1] + k[2]) / 3.0;
+    return channel_kappas(m, k) ? optics_attenuation_coefficient(k, lambda_nm) : 0.0;
 }
 
 bool trace_needs_dispersion(const scene *s, const optics_ior_model *iors)
