@@ -12,6 +12,7 @@
 
 #include "common/diag.h"
 #include "common/vec3.h"
+#include "io/json.h"
 #include "optics/optics.h"
 #include "scene/scene.h"
 #include "trace/trace.h"
@@ -79,6 +80,12 @@ cx_status cli_caster_iors(const cli_scene_opts *o, const scene *s, optics_ior_mo
  * scene depends on the wavelength (DESIGN §9); and the trace_desc for them. */
 cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optics_ior_model *iors,
                             optics_samples *samples, trace_desc *desc, cx_diag *d);
+
+/* The tracer's stats as JSON members of the object being written: fluxes, energy error,
+ * beams, batches, wavelengths (nm), requested and traced samples, options, cut-off counts,
+ * trace_ms. Every command that traces prints them (DESIGN §10). */
+void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o,
+                          const optics_samples *samples, const trace_stats *st);
 
 /* Strict number parsing: the whole string, finite, within [lo, hi]. `what` names the option. */
 cx_status cli_parse_double(const char *s, double lo, double hi, const char *what, double *out,

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "caustics_config.h"
+#include "io/json.h"
 
 bool cli_is_help(const char *arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0; }
 
@@ -314,4 +315,34 @@ cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optic
         .max_beams = o->max_beams,
     };
     return CX_OK;
+}
+
+void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_samples *samples,
+                          const trace_stats *st)
+{
+    int requested = o->lambda_count ? o->lambda_count : o->wavelengths ? (int)o->wavelengths : 3;
+    json_kv_number(w, "incident_flux", st->incident_flux);
+    json_kv_number(w, "entering_flux", st->incident_flux);
+    json_kv_number(w, "exit_flux", st->exit_flux);
+    json_kv_number(w, "plane_flux", st->plane_flux);
+    json_kv_number(w, "absorbed_flux", st->absorbed_flux);
+    json_kv_number(w, "cutoff_flux", st->cutoff_flux);
+    json_kv_number(w, "energy_error", st->energy_error);
+    json_kv_int(w, "beams", st->beams);
+    json_kv_int(w, "batches", st->batches);
+    json_kv_vec(w, "wavelengths", samples->lambda_nm, samples->count);
+    json_kv_int(w, "requested_samples", requested);
+    json_kv_int(w, "traced_samples", st->traced_samples);
+    json_kv_int(w, "depth", o->depth > 0 ? o->depth : TRACE_DEFAULT_DEPTH);
+    json_kv_number(w, "min_flux", o->has_min_flux ? o->min_flux : TRACE_DEFAULT_MIN_FLUX);
+    json_kv_string(w, "polarization", o->polarization_off ? "off" : "on");
+    json_kv_int(w, "cut_by_depth", st->cut_by_depth);
+    json_kv_int(w, "cut_by_flux", st->cut_by_flux);
+    json_kv_int(w, "cut_by_budget", st->cut_by_budget);
+    json_kv_int(w, "cut_by_sliver", st->cut_by_sliver);
+    json_kv_int(w, "missed_plane", st->missed_plane);
+    json_kv_int(w, "blend_nonconvex", st->blend_nonconvex);
+    json_kv_int(w, "batch_splits", st->batch_splits);
+    json_kv_number(w, "uncovered_flux", st->uncovered_flux);
+    json_kv_number(w, "trace_ms", st->trace_ms);
 }

@@ -238,7 +238,6 @@ static void mode_name(const render_opts *o, char *buf, size_t size)
 
 static void write_stats_fields(json_writer *w, const render_opts *o, const render_run *r)
 {
-    const trace_stats *t = &r->trace.stats;
     char mode[32];
     mode_name(o, mode, sizeof mode);
     json_kv_string(w, "scene", r->scene.path);
@@ -247,16 +246,7 @@ static void write_stats_fields(json_writer *w, const render_opts *o, const rende
     json_kv_int(w, "width", r->renderer.width);
     json_kv_int(w, "height", r->renderer.height);
     json_kv_vec(w, "extent", r->frame.extent, 4);
-    json_kv_int(w, "wavelengths", r->samples.count);
-    json_kv_vec(w, "lambdas_nm", r->samples.lambda_nm, r->samples.count);
-    json_kv_number(w, "incident_flux", t->incident_flux);
-    json_kv_number(w, "entering_flux", t->incident_flux);
-    json_kv_number(w, "exit_flux", t->exit_flux);
-    json_kv_number(w, "plane_flux", t->plane_flux);
-    json_kv_number(w, "absorbed_flux", t->absorbed_flux);
-    json_kv_number(w, "cutoff_flux", t->cutoff_flux);
-    json_kv_int(w, "beams", t->beams);
-    json_kv_int(w, "batches", t->batches);
+    cli_json_trace_stats(w, &o->trace, &r->samples, &r->trace.stats);
     json_kv_bool(w, "direct", !o->direct_off);
     json_kv_number(w, "direct_irradiance", r->frame.direct_irradiance);
     json_kv_number(w, "image_flux", r->frame.image_flux);
@@ -264,7 +254,7 @@ static void write_stats_fields(json_writer *w, const render_opts *o, const rende
     json_kv_number(w, "partial_flux", r->frame.partial_flux);
     json_kv_int(w, "draws", r->frame.draws);
     json_kv_int(w, "nonfinite_pixels", r->frame.nonfinite_pixels);
-    json_kv_number(w, "trace_ms", r->trace_ms);
+    json_kv_number(w, "trace_wall_ms", r->trace_ms);
     json_kv_number(w, "upload_ms", r->frame.upload_ms);
     json_kv_number(w, "compute_ms", r->frame.compute_ms);
     json_kv_number(w, "raster_ms", r->frame.raster_ms);

@@ -67,41 +67,12 @@ static int parse_args(trace_opts *o, int argc, char **argv, cx_diag *d)
     return 0;
 }
 
-static void write_json(const trace_opts *o, const optics_samples *sm, const trace_result *r,
-                       int requested)
+static void write_json(const trace_opts *o, const optics_samples *sm, const trace_result *r)
 {
-    const trace_stats *st = &r->stats;
     json_writer w;
     json_init(&w, stdout);
     json_object_begin(&w);
-    json_kv_number(&w, "incident_flux", st->incident_flux);
-    json_kv_number(&w, "entering_flux", st->incident_flux);
-    json_kv_number(&w, "exit_flux", st->exit_flux);
-    json_kv_number(&w, "plane_flux", st->plane_flux);
-    json_kv_number(&w, "absorbed_flux", st->absorbed_flux);
-    json_kv_number(&w, "cutoff_flux", st->cutoff_flux);
-    json_kv_number(&w, "energy_error", st->energy_error);
-    json_kv_int(&w, "beams", st->beams);
-    json_kv_int(&w, "batches", st->batches);
-    json_key(&w, "wavelengths");
-    json_array_begin(&w);
-    for (int k = 0; k < sm->count; k++)
-        json_number(&w, sm->lambda_nm[k]);
-    json_array_end(&w);
-    json_kv_int(&w, "requested_samples", requested);
-    json_kv_int(&w, "traced_samples", st->traced_samples);
-    json_kv_int(&w, "depth", o->trace.depth > 0 ? o->trace.depth : TRACE_DEFAULT_DEPTH);
-    json_kv_number(&w, "min_flux", o->trace.has_min_flux ? o->trace.min_flux : TRACE_DEFAULT_MIN_FLUX);
-    json_kv_string(&w, "polarization", o->trace.polarization_off ? "off" : "on");
-    json_kv_int(&w, "cut_by_depth", st->cut_by_depth);
-    json_kv_int(&w, "cut_by_flux", st->cut_by_flux);
-    json_kv_int(&w, "cut_by_budget", st->cut_by_budget);
-    json_kv_int(&w, "cut_by_sliver", st->cut_by_sliver);
-    json_kv_int(&w, "missed_plane", st->missed_plane);
-    json_kv_int(&w, "blend_nonconvex", st->blend_nonconvex);
-    json_kv_int(&w, "batch_splits", st->batch_splits);
-    json_kv_number(&w, "uncovered_flux", st->uncovered_flux);
-    json_kv_number(&w, "trace_ms", st->trace_ms);
+    cli_json_trace_stats(&w, &o->trace, sm, &r->stats);
     json_object_end(&w);
     json_finish(&w);
 }
@@ -180,7 +151,7 @@ static cx_status run_trace(const trace_opts *o, const scene *s, cx_diag *d)
     if (cli_caster_iors(&o->scene, s, &iors, d) == CX_OK &&
         cli_trace_prepare(t, s, iors, &sm, &desc, d) == CX_OK && trace_run(&desc, &r, d) == CX_OK) {
         if (o->json)
-            write_json(o, &sm, &r, requested);
+            write_json(o, &sm, &r);
         else
             print_summary(o, s, &sm, &r, requested);
         if (o->beams_path)
