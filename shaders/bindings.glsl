@@ -24,6 +24,9 @@ layout(std430, set = 0, binding = GPU_BINDING_SWEEPS) BINDINGS_ACCESS buffer Swe
 layout(std430, set = 0, binding = GPU_BINDING_HULLS) BINDINGS_ACCESS buffer Hulls { vec2 hulls[]; };
 layout(std430, set = 0, binding = GPU_BINDING_DRAWS) BINDINGS_ACCESS buffer Draws { uvec4 draws[]; };
 layout(std430, set = 0, binding = GPU_BINDING_SHADOW) readonly buffer Shadow { vec2 shadow[]; };
+layout(std430, set = 0, binding = GPU_BINDING_DRAWS_PIXEL) BINDINGS_ACCESS buffer DrawsPixel {
+    uvec4 draws_pixel[];
+};
 
 layout(push_constant) uniform Push { gpu_push pc; };
 
@@ -34,6 +37,19 @@ vec2 pixel_point(vec2 frag)
     vec2 size = vec2(float(pc.width), float(pc.height));
     return pc.extent.xy + frag * ((pc.extent.zw - pc.extent.xy) / size);
 }
+
+// Sweeps whose deposit is the exact t-integral alone (no flat share spread over the hull) are
+// drawn over their hull grown by GPU_DILATE_PIXELS and evaluated at stratified points jittered
+// per pixel, so every pixel they touch is shaded whole and averaged without the fixed sample
+// pattern's bias along edges that follow the pixel grid.
+#define GPU_DILATE_PIXELS 1.5
+bool jittered_record(gpu_sweep rec)
+{
+    return rec.kind == GPU_SWEEP_HULL && rec.spread == vec2(0.0) &&
+           (rec.colour_a.w != 0.0 || rec.colour_b.w != 0.0);
+}
+
+vec2 pixel_size() { return (pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height)); }
 
 // Plane point -> clip space (Vulkan: y = -1 is the top row).
 vec4 plane_to_clip(vec2 p)

@@ -1,6 +1,8 @@
 // The colour a draw record deposits at each sample point of the pixel (the shader runs per
 // sample; gl_SamplePosition is the pixel centre on a single-sample target), added into the
-// float target:
+// float target. Built twice: as is, for the records shaded per sample, and with
+// CAUSTIC_PER_PIXEL for those deposited by exact pixel coverage (the same value at every
+// sample, so shaded once per pixel):
 //   analytic sweep  c_a (ω_a i0 + f_a) + c_b (ω_b i1 + f_b),  (i0, i1) = sweep_coverage(x)
 //   flat polygon    c_a w_a (1 - t) + c_b w_b t                (t = 0 unless blending)
 #version 460
@@ -22,20 +24,39 @@ void main()
 {
     gpu_sweep rec = sweeps[v_record];
     vec3 rgb;
+    g_pa = rec.poly_a;
+    g_pb = rec.poly_b;
+    g_origin = rec.origin;
+    vec2 pixel_lo = pixel_point(floor(gl_FragCoord.xy)) - rec.origin;
+    vec2 pixel_hi = pixel_point(floor(gl_FragCoord.xy) + 1.0) - rec.origin;
+    vec2 box_lo = min(pixel_lo, pixel_hi), box_hi = max(pixel_lo, pixel_hi);
+    float pixel_area = (box_hi.x - box_lo.x) * (box_hi.y - box_lo.y);
     if (rec.kind == GPU_SWEEP_POLY) {
-        rgb = rec.colour_a.rgb * (rec.colour_a.w * (1.0 - v_t)) +
-              rec.colour_b.rgb * (rec.colour_b.w * v_t);
+        float coverage = rec.exact == 1u
+                             ? sweep_polygon_box_area(v_t, rec.vertex_count, box_lo, box_hi) / pixel_area
+                             : 1.0;
+        rgb = (rec.colour_a.rgb * (rec.colour_a.w * (1.0 - v_t)) +
+               rec.colour_b.rgb * (rec.colour_b.w * v_t)) * coverage;
+    } else if (rec.kind == GPU_SWEEP_EXACT) {
+        float a = rec.colour_a.w != 0.0 ? sweep_polygon_box_area(0.0, rec.vertex_count, box_lo, box_hi) : 0.0;
+        float b = rec.colour_b.w != 0.0 ? sweep_polygon_box_area(1.0, rec.vertex_count, box_lo, box_hi) : 0.0;
+        rgb = (rec.colour_a.rgb * (rec.colour_a.w * a) + rec.colour_b.rgb * (rec.colour_b.w * b)) /
+              pixel_area;
     } else {
+#ifdef CAUSTIC_PER_PIXEL
+        rgb = vec3(0.0); // never drawn by the per-pixel pipeline
+#else
         vec2 w = vec2(rec.colour_a.w, rec.colour_b.w), it = vec2(0.0);
         if (w != vec2(0.0)) {
-            g_pa = rec.poly_a;
-            g_pb = rec.poly_b;
-            g_origin = rec.origin;
-            vec2 x = pixel_point(floor(gl_FragCoord.xy) + gl_SamplePosition);
+            vec2 x = pixel_point(floor(gl_FragCoord.xy) + (jittered_record(rec)
+                                                                 ? sweep_jitter(uvec2(gl_FragCoord.xy),
+                                                                                uint(gl_SampleID), pc.samples)
+                                                                 : gl_SamplePosition));
             it = sweep_coverage(x - rec.origin, rec.vertex_count);
         }
         rgb = rec.colour_a.rgb * (w.x * it.x + rec.spread.x) +
               rec.colour_b.rgb * (w.y * it.y + rec.spread.y);
+#endif
     }
     out_colour = vec4(rgb, 0.0);
 }

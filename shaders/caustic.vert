@@ -1,4 +1,5 @@
-// Rasterises each draw record once: a triangle fan over its hull (analytic sweeps, splats) or
+// Rasterises each draw record once: a triangle fan over its hull (analytic sweeps, splats, exact
+// records) or
 // over its polygon at t (flat polygons; blend instance k at t = (k + 1/2)/K), pulled from the
 // buffers by gl_VertexIndex and gl_InstanceIndex. Orthographic, straight down the plane normal.
 #version 460
@@ -8,6 +9,40 @@
 
 layout(location = 0) flat out uint v_record;
 layout(location = 1) flat out float v_t;
+
+// Offset of hull vertex i that grows the convex, counter-clockwise hull by GPU_DILATE_PIXELS
+// pixels on every side: along the mitre of its two edges' outward normals (the mitre polygon
+// contains the grown hull; very sharp corners are capped at 8 times the distance, which the
+// hulls of real sweeps never reach).
+vec2 dilation(gpu_sweep rec, uint i)
+{
+    uint n = rec.hull_count;
+    vec2 p = hulls[rec.hull_first + i];
+    vec2 e0 = p - hulls[rec.hull_first + (i + n - 1u) % n];
+    vec2 e1 = hulls[rec.hull_first + (i + 1u) % n] - p;
+    vec2 n0 = length(e0) > 0.0 ? normalize(vec2(e0.y, -e0.x)) : vec2(0.0);
+    vec2 n1 = length(e1) > 0.0 ? normalize(vec2(e1.y, -e1.x)) : vec2(0.0);
+    if (n0 == vec2(0.0)) n0 = n1;
+    if (n1 == vec2(0.0)) n1 = n0;
+    vec2 px = abs(pixel_size());
+    float r = GPU_DILATE_PIXELS * max(px.x, px.y);
+    return r * (n0 + n1) / max(1.0 + dot(n0, n1), 1.0 / 32.0);
+}
+
+// Corner c (0..3, counter-clockwise) of the box of lerp(a, b, t) grown by a pixel.
+vec2 grown_box_corner(gpu_sweep rec, float t, uint c)
+{
+    vec2 lo = mix(plane[rec.poly_a], plane[rec.poly_b], t), hi = lo;
+    for (uint i = 1u; i < rec.vertex_count; i++) {
+        vec2 q = mix(plane[rec.poly_a + i], plane[rec.poly_b + i], t);
+        lo = min(lo, q);
+        hi = max(hi, q);
+    }
+    vec2 px = abs(pixel_size());
+    lo -= px;
+    hi += px;
+    return vec2(c == 1u || c == 2u ? hi.x : lo.x, c >= 2u ? hi.y : lo.y);
+}
 
 void main()
 {
@@ -19,12 +54,15 @@ void main()
     uint index = corner == 0u ? 0u : triangle + corner;
     vec2 p;
     float t = 0.0;
-    if (rec.kind == GPU_SWEEP_HULL) {
+    if (rec.kind != GPU_SWEEP_POLY) {
         p = hulls[rec.hull_first + index];
+        if (jittered_record(rec) && rec.hull_count >= 3u)
+            p += dilation(rec, index);
     } else {
         if (blend && rec.poly_a != rec.poly_b)
             t = (float(instance % pc.blend_k) + 0.5) / float(pc.blend_k);
-        p = mix(plane[rec.poly_a + index], plane[rec.poly_b + index], t);
+        p = rec.exact == 1u ? grown_box_corner(rec, t, index)
+                            : mix(plane[rec.poly_a + index], plane[rec.poly_b + index], t);
     }
     v_record = record;
     v_t = t;

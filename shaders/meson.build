@@ -10,6 +10,13 @@ shader_sources = [
   'fill.frag',
   'direct.vert',
   'direct.frag',
+  'view_plane.vert',
+  'view_plane.frag',
+  'view_gem.vert',
+  'view_gem.frag',
+  'view_edge.frag',
+  'view_text.vert',
+  'view_text.frag',
 ]
 if fs.exists('sweep_test.comp')
   shader_sources += 'sweep_test.comp'
@@ -28,4 +35,14 @@ foreach s : shader_sources
                '-I' + meson.project_source_root() / 'src',
                '-o', '@OUTPUT@', '@INPUT@'])
 endforeach
+# The per-pixel variant of the caustic fragment shader (see caustic.frag).
+shader_headers += custom_target('caustic_pixel_frag_spv',
+  input : 'caustic.frag',
+  output : 'caustic_pixel.frag.h',
+  depfile : 'caustic_pixel.frag.d',
+  command : [glslang, '-V', '--target-env', 'vulkan1.3', '--quiet', '-DCAUSTIC_PER_PIXEL',
+             '--depfile', '@DEPFILE@', '--vn', 'caustic_pixel_frag_spv',
+             '-I' + meson.current_source_dir(),
+             '-I' + meson.project_source_root() / 'src',
+             '-o', '@OUTPUT@', '@INPUT@'])
 shader_inc = include_directories('.')

@@ -188,4 +188,88 @@ vec2 sweep_weights(float phi_a, float phi_b, vec3 coef)
     return sweep_weights_scaled(phi_a, phi_b, coef, 0.0);
 }
 
+// Sample sample_id's point in pixel `pixel` (offsets in [0, 1)²): one cell of a 2 × 2
+// stratification (the whole pixel when samples is 1) at a position hashed from the pixel and
+// the sample. Unbiased for the pixel's mean, with errors that differ from pixel to pixel
+// instead of repeating along an edge; the twin of sweep_jitter in sweep.c.
+vec2 sweep_jitter(uvec2 pixel, uint sample_id, uint samples)
+{
+    uvec2 q = pixel * uvec2(1664525u, 1013904223u) + uvec2(sample_id) * 2654435761u;
+    q ^= q.yx >> 16u;
+    q *= uvec2(0x7feb352du, 0x846ca68bu);
+    q ^= q.yx >> 15u;
+    vec2 u = vec2(q & 0xffffu) / 65536.0;
+    if (samples <= 1u) return u;
+    vec2 cell = vec2(float(sample_id & 1u), float((sample_id >> 1u) & 1u));
+    return (cell + u) * 0.5;
+}
+
+// Area of the convex polygon P(t) = lerp(A, B, t) inside the box [lo, hi]; the twin of
+// sweep_polygon_box_area in sweep.c. The same Sutherland–Hodgman clip by the box's four sides,
+// streamed: each stage passes its output vertices straight to the next and the last stage
+// sums the shoelace, so no vertex array is kept (private arrays make shader compilers slow).
+vec2 sweep_box_lo, sweep_box_hi, sweep_clip_first[5], sweep_clip_prev[5];
+bool sweep_clip_started[5];
+float sweep_clip_area;
+
+float sweep_clip_dist(int k, vec2 p)
+{
+    return k == 0 ? p.x - sweep_box_lo.x : k == 1 ? sweep_box_hi.x - p.x
+         : k == 2 ? p.y - sweep_box_lo.y : sweep_box_hi.y - p.y;
+}
+
+void sweep_clip_sink(vec2 p)
+{
+    if (!sweep_clip_started[4]) {
+        sweep_clip_started[4] = true;
+        sweep_clip_first[4] = p;
+    } else {
+        sweep_clip_area += sweep_cross2(sweep_clip_prev[4] - sweep_clip_first[4], p - sweep_clip_first[4]);
+    }
+    sweep_clip_prev[4] = p;
+}
+
+// Stage K takes a vertex p of its input polygon and emits the clipped vertices to NEXT.
+#define SWEEP_CLIP_STAGE(K, NEXT)                                                              \
+    void sweep_clip_stage##K(vec2 p)                                                           \
+    {                                                                                          \
+        float db = sweep_clip_dist(K, p);                                                      \
+        if (sweep_clip_started[K]) {                                                           \
+            vec2 a = sweep_clip_prev[K];                                                       \
+            float da = sweep_clip_dist(K, a);                                                  \
+            if ((da >= 0.0) != (db >= 0.0)) NEXT(a + (da / (da - db)) * (p - a));             \
+        } else {                                                                               \
+            sweep_clip_started[K] = true;                                                      \
+            sweep_clip_first[K] = p;                                                           \
+        }                                                                                      \
+        if (db >= 0.0) NEXT(p);                                                                \
+        sweep_clip_prev[K] = p;                                                                \
+    }                                                                                          \
+    void sweep_clip_close##K()                                                                 \
+    {                                                                                          \
+        if (!sweep_clip_started[K]) return;                                                    \
+        vec2 a = sweep_clip_prev[K], b = sweep_clip_first[K];                                  \
+        float da = sweep_clip_dist(K, a), db = sweep_clip_dist(K, b);                          \
+        if ((da >= 0.0) != (db >= 0.0)) NEXT(a + (da / (da - db)) * (b - a));                 \
+    }
+SWEEP_CLIP_STAGE(3, sweep_clip_sink)
+SWEEP_CLIP_STAGE(2, sweep_clip_stage3)
+SWEEP_CLIP_STAGE(1, sweep_clip_stage2)
+SWEEP_CLIP_STAGE(0, sweep_clip_stage1)
+
+float sweep_polygon_box_area(float t, uint n, vec2 lo, vec2 hi)
+{
+    if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return 0.0;
+    sweep_box_lo = lo;
+    sweep_box_hi = hi;
+    for (int k = 0; k < 5; k++) sweep_clip_started[k] = false;
+    sweep_clip_area = 0.0;
+    for (uint i = 0u; i < n; i++) sweep_clip_stage0(mix(SWEEP_VERTEX_A(i), SWEEP_VERTEX_B(i), t));
+    sweep_clip_close0();
+    sweep_clip_close1();
+    sweep_clip_close2();
+    sweep_clip_close3();
+    return abs(0.5 * sweep_clip_area);
+}
+
 #endif

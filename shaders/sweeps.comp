@@ -134,6 +134,48 @@ bool sub_pixel(uint n)
 
 uint fan_vertices(uint n) { return n >= 3u ? 3u * (n - 2u) : 0u; }
 
+// True when P_a ∪ P_b fits in a box of at most GPU_EXACT_MAX_PIXELS pixels.
+bool small_record(uint n)
+{
+    vec2 lo = sweep_point(0u, n), hi = lo;
+    for (uint k = 1u; k < 2u * n; k++) {
+        lo = min(lo, sweep_point(k, n));
+        hi = max(hi, sweep_point(k, n));
+    }
+    vec2 pixel = abs((pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height)));
+    vec2 size = (hi - lo) / pixel;
+    return size.x * size.y <= GPU_EXACT_MAX_PIXELS;
+}
+
+// Makes the record EXACT: each side with flux deposits flux.x (a) and flux.y (b) as a flat
+// polygon by exact pixel coverage, over the box of P_a ∪ P_b grown by a pixel. False (record
+// untouched) when a side with flux has no area: a focus, for the splat to take.
+bool build_exact(inout gpu_sweep rec, uint n, vec2 flux)
+{
+    vec2 ae_a = polygon_area_extent(g_pa, n, false), ae_b = polygon_area_extent(g_pb, n, false);
+    bool singular_a = flux.x != 0.0 && !(abs(ae_a.x) > GPU_SINGULAR_REL * ae_a.y * ae_a.y);
+    bool singular_b = flux.y != 0.0 && !(abs(ae_b.x) > GPU_SINGULAR_REL * ae_b.y * ae_b.y);
+    if (singular_a || singular_b)
+        return false;
+    rec.kind = GPU_SWEEP_EXACT;
+    rec.colour_a.w = flux.x != 0.0 ? flux.x / abs(ae_a.x) : 0.0;
+    rec.colour_b.w = flux.y != 0.0 ? flux.y / abs(ae_b.x) : 0.0;
+    rec.spread = vec2(0.0);
+    vec2 lo = sweep_point(0u, n), hi = lo;
+    for (uint k = 1u; k < 2u * n; k++) {
+        lo = min(lo, sweep_point(k, n));
+        hi = max(hi, sweep_point(k, n));
+    }
+    vec2 pixel = abs((pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height)));
+    lo = g_origin + lo - pixel;
+    hi = g_origin + hi + pixel;
+    hulls[rec.hull_first + 0u] = lo;
+    hulls[rec.hull_first + 1u] = vec2(hi.x, lo.y);
+    hulls[rec.hull_first + 2u] = hi;
+    hulls[rec.hull_first + 3u] = vec2(lo.x, hi.y);
+    return true;
+}
+
 void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
 {
     gpu_beam beam = beams[b.beam_first + s];
@@ -143,7 +185,11 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
     rec.colour_a = vec4(beam.colour.rgb, 0.0);
     vec2 ae = polygon_area_extent(g_pa, v, false);
     float area = abs(ae.x);
-    if (area > GPU_SINGULAR_REL * ae.y * ae.y && area < 3.0e38 && !sub_pixel(v)) {
+    // Flat polygons are always deposited by exact pixel coverage (their colour is constant, so
+    // that is their box-filtered image), unless too many-sided for the clipper or singular.
+    if (v <= GPU_SWEEP_MAX_VERTICES && build_exact(rec, v, vec2(beam.colour.a, 0.0))) {
+        draws[r] = uvec4(6u, 1u, 0u, first_instance(r));
+    } else if (area > GPU_SINGULAR_REL * ae.y * ae.y && area < 3.0e38 && !sub_pixel(v)) {
         rec.kind = GPU_SWEEP_POLY;
         rec.colour_a.w = beam.colour.a / area;
         draws[r] = uvec4(fan_vertices(v), 1u, 0u, first_instance(r));
@@ -157,6 +203,10 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
 void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
 {
     uint v = rec.vertex_count;
+    if (small_record(v) && build_exact(rec, v, 0.5 * phi)) {
+        draws[r] = uvec4(6u, 1u, 0u, first_instance(r));
+        return;
+    }
     if (sub_pixel(v)) {
         draws[r] = uvec4(fan_vertices(splat_pixel(rec, v, 0.5 * phi)), 1u, 0u, first_instance(r));
         return;
@@ -183,6 +233,10 @@ void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
 void build_blend(uint r, vec2 phi, inout gpu_sweep rec)
 {
     uint v = rec.vertex_count, k_count = pc.blend_k;
+    if (small_record(v) && build_exact(rec, v, 0.5 * phi)) {
+        draws[r] = uvec4(6u, 1u, 0u, first_instance(r));
+        return;
+    }
     vec2 moment = vec2(0.0);
     for (uint k = 0u; k < k_count; k++) {
         float t = (float(k) + 0.5) / float(k_count), area = 0.0;
@@ -197,7 +251,8 @@ void build_blend(uint r, vec2 phi, inout gpu_sweep rec)
         rec.kind = GPU_SWEEP_POLY;
         rec.colour_a.w = moment.x > 0.0 ? 0.5 * phi.x / moment.x : 0.0;
         rec.colour_b.w = moment.y > 0.0 ? 0.5 * phi.y / moment.y : 0.0;
-        draws[r] = uvec4(fan_vertices(v), k_count, 0u, first_instance(r));
+        rec.exact = v <= GPU_SWEEP_MAX_VERTICES ? 1u : 0u;
+        draws[r] = uvec4(rec.exact == 1u ? 6u : fan_vertices(v), k_count, 0u, first_instance(r));
     } else {
         uint h = splat_pixel(rec, v, 0.5 * phi);
         draws[r] = uvec4(fan_vertices(h), 1u, 0u, first_instance(r));
@@ -233,7 +288,7 @@ void main()
     rec.vertex_count = v;
     rec.kind = GPU_SWEEP_HULL;
     rec.hull_first = b.hull_first + j * max(2u * v, 4u);
-    rec.reserved0 = rec.reserved1 = 0u;
+    rec.exact = rec.reserved = 0u;
     bool flat_polygon = pc.mode == GPU_MODE_DISCRETE || b.sample_count == 1u ||
                 (pc.mode == GPU_MODE_ANALYTIC && v > GPU_SWEEP_MAX_VERTICES);
     if (flat_polygon)
@@ -241,6 +296,13 @@ void main()
     else
         build_sweep(r, b, j, rec);
     uint fan = draws[r].x;
-    rec.hull_count = rec.kind == GPU_SWEEP_HULL && fan > 0u ? fan / 3u + 2u : 0u;
+    rec.hull_count = rec.kind != GPU_SWEEP_POLY && fan > 0u ? fan / 3u + 2u : 0u;
     sweeps[r] = rec;
+    // Records deposited by exact pixel coverage have the same value at every sample of a pixel:
+    // they go to the list drawn by the per-pixel pipeline; every other record is shaded per
+    // sample. Each record's slot in the other list draws no instance.
+    uvec4 args = draws[r];
+    bool per_pixel = rec.kind == GPU_SWEEP_EXACT || (rec.kind == GPU_SWEEP_POLY && rec.exact == 1u);
+    draws_pixel[r] = per_pixel ? args : uvec4(args.x, 0u, args.zw);
+    if (per_pixel) draws[r] = uvec4(args.x, 0u, args.zw);
 }

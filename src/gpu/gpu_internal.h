@@ -55,7 +55,7 @@ typedef struct gpu_pipelines {
     VkDescriptorPool pool;
     VkDescriptorSet set;
     VkPipeline project, sweeps;      /* compute */
-    VkPipeline caustic, fill, direct; /* graphics */
+    VkPipeline caustic, caustic_pixel, fill, direct; /* graphics */
     VkSampleCountFlagBits samples;    /* of the render target */
 } gpu_pipelines;
 

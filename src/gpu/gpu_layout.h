@@ -23,7 +23,8 @@
 #define GPU_BINDING_HULLS 5       /* vec2[]: sweep hulls (analytic mode) */
 #define GPU_BINDING_DRAWS 6       /* VkDrawIndirectCommand[] as uvec4 */
 #define GPU_BINDING_SHADOW 7      /* vec2[]: the casters' shadow, a convex polygon (input) */
-#define GPU_BINDING_COUNT 8
+#define GPU_BINDING_DRAWS_PIXEL 8 /* VkDrawIndirectCommand[]: the records shaded once per pixel */
+#define GPU_BINDING_COUNT 9
 
 #define GPU_WORKGROUP_SIZE 64
 
@@ -35,6 +36,14 @@
 /* Kinds of draw record. */
 #define GPU_SWEEP_HULL 0 /* rasterise the hull; per pixel the exact t-integral plus flat parts */
 #define GPU_SWEEP_POLY 1 /* rasterise polygon lerp(a, b, t) (t = 0: flat; blend: K instances) */
+#define GPU_SWEEP_EXACT 2 /* small: polygons a and b flat, deposited by exact pixel coverage */
+
+/* Flat polygons (discrete mode, single samples), and sweeps or blends whose P_a ∪ P_b fits in a
+ * box of at most this many pixels, are deposited as flat polygons (a sweep: P_a and P_b, each
+ * with half its flux), weighted per pixel by the exact area of polygon ∩ pixel: point sampling of a feature of a few pixels misses or
+ * doubles a large share of its energy (a focus can carry per cents of the plane flux), while a
+ * rainbow that spans a few pixels has no colour gradient to lose. */
+#define GPU_EXACT_MAX_PIXELS 16.0
 
 /* Polygons of more vertices than the sweep maths takes (SWEEP_MAX_VERTICES in sweep.glsl)
  * are drawn flat per sample, as in discrete mode. */
@@ -90,7 +99,10 @@ GPU_STRUCT_END(gpu_batch)
 
 /* One draw: a sweep between polygons a and b, or a flat polygon. The fragment deposits
  *   HULL: c_a (w_a i0 + f_a) + c_b (w_b i1 + f_b),  (i0, i1) = sweep_coverage (when w ≠ 0)
- *   POLY: c_a w_a (1 − t) + c_b w_b t               over polygon lerp(a, b, t)
+ *   POLY: c_a w_a (1 − t) + c_b w_b t               over polygon lerp(a, b, t) (exact: times
+ *         |lerp(a, b, t) ∩ pixel| / |pixel|, drawn over the polygon's box grown by a pixel)
+ *   EXACT: (c_a w_a |a ∩ pixel| + c_b w_b |b ∩ pixel|) / |pixel|, over the hull (the box of
+ *          a ∪ b grown by a pixel, so every pixel that meets a or b is wholly inside)
  * where c is colour.rgb, w is colour.w and f = spread. */
 GPU_STRUCT_BEGIN(gpu_sweep)
     GPU_VEC4(colour_a);    /* rgb: sample a's colour per unit luminous flux; w: its weight */
@@ -103,8 +115,8 @@ GPU_STRUCT_BEGIN(gpu_sweep)
     GPU_UINT(kind);        /* GPU_SWEEP_* */
     GPU_UINT(hull_first);
     GPU_UINT(hull_count);
-    GPU_UINT(reserved0);
-    GPU_UINT(reserved1);
+    GPU_UINT(exact);       /* POLY: 1 = drawn over its grown box, times its exact pixel coverage */
+    GPU_UINT(reserved);
 GPU_STRUCT_END(gpu_sweep)
 
 /* Push constants shared by every stage (≤ 128 bytes, the guaranteed minimum). */
@@ -122,6 +134,7 @@ GPU_STRUCT_BEGIN(gpu_push)
     GPU_UINT(width);
     GPU_UINT(height);
     GPU_UINT(shadow_count); /* vertices of the shadow polygon, 0 = no shadow */
+    GPU_UINT(samples);      /* samples per pixel of the render target */
 GPU_STRUCT_END(gpu_push)
 
 #ifndef VULKAN
@@ -129,7 +142,7 @@ _Static_assert(sizeof(gpu_vertex) == 16, "gpu_vertex must match std430");
 _Static_assert(sizeof(gpu_beam) == 32, "gpu_beam must match std430");
 _Static_assert(sizeof(gpu_batch) == 32, "gpu_batch must match std430");
 _Static_assert(sizeof(gpu_sweep) == 80, "gpu_sweep must match std430");
-_Static_assert(sizeof(gpu_push) == 112, "gpu_push must match std430");
+_Static_assert(sizeof(gpu_push) == 116, "gpu_push must match std430");
 #endif
 
 #endif

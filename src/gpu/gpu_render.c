@@ -28,7 +28,8 @@ typedef struct gpu_targets {
 } gpu_targets;
 
 static const char *const buffer_names[GPU_BINDING_COUNT] = {
-    "vertices", "beams", "batches", "plane vertices", "sweeps", "hulls", "draws", "shadow"};
+    "vertices", "beams", "batches", "plane vertices", "sweeps", "hulls", "draws", "shadow",
+    "draws per pixel"};
 
 static double now_ms(void)
 {
@@ -54,7 +55,7 @@ static cx_status ensure_buffer(gpu_renderer *r, int binding, VkDeviceSize size_b
     vk_buffer_destroy(r->ctx, b);
     r->targets->bound = false;
     VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    if (binding == GPU_BINDING_DRAWS)
+    if (binding == GPU_BINDING_DRAWS || binding == GPU_BINDING_DRAWS_PIXEL)
         usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
     vk_buffer_desc desc = {.size_bytes = size_bytes + size_bytes / 2,
                            .usage = usage,
@@ -129,7 +130,8 @@ static cx_status create_targets(gpu_renderer *r, cx_diag *d)
     colour_image msaa = {&t->msaa, &t->msaa_memory, &t->msaa_view};
     VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
     if (check_target_format(ctx, d) != CX_OK ||
-        create_image(r, VK_SAMPLE_COUNT_1_BIT, usage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+        create_image(r, VK_SAMPLE_COUNT_1_BIT,
+                     usage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
                      "plane irradiance", single, d) != CX_OK)
         return d->status;
     if (r->pipelines->samples != VK_SAMPLE_COUNT_1_BIT &&
@@ -249,6 +251,7 @@ static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_p
         [GPU_BINDING_HULLS] = (VkDeviceSize)plan->hull_count * 2 * sizeof(float),
         [GPU_BINDING_DRAWS] = (VkDeviceSize)plan->sweep_count * sizeof(VkDrawIndirectCommand),
         [GPU_BINDING_SHADOW] = (VkDeviceSize)plan->shadow_count * 2 * sizeof(float),
+        [GPU_BINDING_DRAWS_PIXEL] = (VkDeviceSize)plan->sweep_count * sizeof(VkDrawIndirectCommand),
     };
     for (int k = 0; k < GPU_BINDING_COUNT; k++)
         if (ensure_buffer(r, k, sizes[k], d) != CX_OK)
@@ -290,6 +293,7 @@ static gpu_push make_push(const gpu_renderer *r, const gpu_plan *plan, const dou
     p.width = (uint32_t)r->width;
     p.height = (uint32_t)r->height;
     p.shadow_count = (uint32_t)plan->shadow_count;
+    p.samples = (uint32_t)r->samples;
     return p;
 }
 
@@ -383,13 +387,19 @@ static void record_raster(const gpu_renderer *r, VkCommandBuffer cmd, const gpu_
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->direct);
         vkCmdDraw(cmd, 3, 1, 0, 0);
     }
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, desc->fill_only ? p->fill : p->caustic);
+    /* Two lists over the same records: those shaded per sample, those shaded per pixel. */
+    const int lists[2] = {GPU_BINDING_DRAWS, GPU_BINDING_DRAWS_PIXEL};
+    VkPipeline pipelines[2] = {p->caustic, p->caustic_pixel};
     long most = r->ctx->properties.limits.maxDrawIndirectCount;
-    VkBuffer draws = r->targets->buffers[GPU_BINDING_DRAWS].buffer;
-    for (long first = 0; first < plan->sweep_count; first += most) {
-        long count = plan->sweep_count - first < most ? plan->sweep_count - first : most;
-        vkCmdDrawIndirect(cmd, draws, (VkDeviceSize)first * sizeof(VkDrawIndirectCommand),
-                          (uint32_t)count, sizeof(VkDrawIndirectCommand));
+    for (int l = 0; l < 2; l++) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                          desc->fill_only ? p->fill : pipelines[l]);
+        VkBuffer draws = r->targets->buffers[lists[l]].buffer;
+        for (long first = 0; first < plan->sweep_count; first += most) {
+            long count = plan->sweep_count - first < most ? plan->sweep_count - first : most;
+            vkCmdDrawIndirect(cmd, draws, (VkDeviceSize)first * sizeof(VkDrawIndirectCommand),
+                              (uint32_t)count, sizeof(VkDrawIndirectCommand));
+        }
     }
     vkCmdEndRendering(cmd);
 }
@@ -409,8 +419,18 @@ static void record_readback(const gpu_renderer *r, VkCommandBuffer cmd)
                VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
+/* The plane image stays on the GPU for a later pass to sample (gpu_render_plane). */
+static void record_keep(const gpu_renderer *r, VkCommandBuffer cmd)
+{
+    vk_image_barrier(cmd, r->targets->image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+}
+
 static cx_status run_commands(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_plan *plan,
-                              const gpu_push *push, cx_diag *d)
+                              const gpu_push *push, bool keep, cx_diag *d)
 {
     VkCommandBuffer cmd;
     if (vk_commands_begin(r->ctx, &cmd, d) != CX_OK)
@@ -422,8 +442,12 @@ static cx_status run_commands(gpu_renderer *r, const gpu_frame_desc *desc, const
     timestamp(r, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, QUERY_COMPUTED);
     record_raster(r, cmd, desc, plan);
     timestamp(r, cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, QUERY_RASTERISED);
-    record_readback(r, cmd);
-    timestamp(r, cmd, VK_PIPELINE_STAGE_2_COPY_BIT, QUERY_COPIED);
+    if (keep)
+        record_keep(r, cmd);
+    else
+        record_readback(r, cmd);
+    timestamp(r, cmd, keep ? VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT : VK_PIPELINE_STAGE_2_COPY_BIT,
+              QUERY_COPIED);
     return vk_commands_submit_wait(r->ctx, cmd, d);
 }
 
@@ -480,8 +504,10 @@ static cx_status read_image(const gpu_renderer *r, gpu_image *out, gpu_frame_sta
     return CX_OK;
 }
 
-cx_status gpu_render_frame(gpu_renderer *r, const gpu_frame_desc *desc, gpu_image *out,
-                           gpu_frame_stats *stats, cx_diag *d)
+/* Plans, uploads and runs one frame; with keep, the image stays on the GPU and no flux is
+ * summed, otherwise it is read back (into out when given). */
+static cx_status render(gpu_renderer *r, const gpu_frame_desc *desc, gpu_image *out, bool keep,
+                        gpu_frame_stats *stats, cx_diag *d)
 {
     gpu_frame_stats st = {0};
     gpu_plan plan;
@@ -494,7 +520,7 @@ cx_status gpu_render_frame(gpu_renderer *r, const gpu_frame_desc *desc, gpu_imag
     if (s == CX_OK && !(st.extent[2] != st.extent[0] && st.extent[3] != st.extent[1]))
         s = diag_fail(d, CX_INPUT, "render: the extent %g,%g,%g,%g is empty", st.extent[0],
                       st.extent[1], st.extent[2], st.extent[3]);
-    if (s == CX_OK)
+    if (s == CX_OK && !keep)
         gpu_plan_extent_flux(desc, &plan, st.extent, &st.extent_flux, &st.partial_flux);
     if (s == CX_OK)
         s = upload(r, desc, &plan, d);
@@ -502,18 +528,36 @@ cx_status gpu_render_frame(gpu_renderer *r, const gpu_frame_desc *desc, gpu_imag
     gpu_push push = make_push(r, &plan, st.extent);
     double t1 = now_ms();
     if (s == CX_OK)
-        s = run_commands(r, desc, &plan, &push, d);
+        s = run_commands(r, desc, &plan, &push, keep, d);
     double t2 = now_ms();
     if (s == CX_OK)
         s = read_timestamps(r, &st, t2 - t1, d);
-    if (s == CX_OK)
+    if (s == CX_OK && !keep)
         s = read_image(r, out, &st, d);
     st.readback_ms += now_ms() - t2;
     st.draws = plan.sweep_count;
     st.gpu_batches = plan.batch_count;
     st.direct_irradiance = plan.direct_irradiance;
+    memcpy(st.direct_rgb, plan.direct_rgb, sizeof st.direct_rgb);
     gpu_plan_free(&plan);
     if (stats)
         *stats = st;
     return s;
+}
+
+cx_status gpu_render_frame(gpu_renderer *r, const gpu_frame_desc *desc, gpu_image *out,
+                           gpu_frame_stats *stats, cx_diag *d)
+{
+    return render(r, desc, out, false, stats, d);
+}
+
+cx_status gpu_render_plane(gpu_renderer *r, const gpu_frame_desc *desc, gpu_frame_stats *stats,
+                           cx_diag *d)
+{
+    return render(r, desc, NULL, true, stats, d);
+}
+
+VkImageView gpu_renderer_plane_view(const gpu_renderer *r)
+{
+    return r->targets ? r->targets->view : VK_NULL_HANDLE;
 }

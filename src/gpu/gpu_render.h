@@ -73,6 +73,7 @@ typedef struct gpu_frame_stats {
     long gpu_batches;         /* runs of samples reaching the plane */
     long nonfinite_pixels;    /* NaN or Inf found on read-back (set to 0 in the image) */
     double upload_ms, compute_ms, raster_ms, gpu_ms, readback_ms;
+    double direct_rgb[3];     /* the direct light's linear RGB outside the shadow (0 when off) */
 } gpu_frame_stats;
 
 /* Linear RGB, 3 floats per pixel, rows top to bottom. */
@@ -98,5 +99,15 @@ void gpu_renderer_destroy(gpu_renderer *r);
 cx_status gpu_render_frame(gpu_renderer *r, const gpu_frame_desc *desc, gpu_image *out,
                            gpu_frame_stats *stats, cx_diag *d);
 void gpu_image_free(gpu_image *img);
+
+/* The same frame, left on the GPU for a viewer to sample: no read-back and no flux sums
+ * (image_flux, extent_flux and partial_flux stay 0). On return the GPU is idle and the plane
+ * image, gpu_renderer_plane_view, is in VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, its texel
+ * (i, j) covering the plane region stats.extent maps it to, as for gpu_render_frame. The
+ * caller must not call this while its own commands may still sample the image. */
+cx_status gpu_render_plane(gpu_renderer *r, const gpu_frame_desc *desc, gpu_frame_stats *stats,
+                           cx_diag *d);
+/* The plane image's view (RGBA32F, single sample); VK_NULL_HANDLE before creation. */
+VkImageView gpu_renderer_plane_view(const gpu_renderer *r);
 
 #endif

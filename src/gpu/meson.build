@@ -3,6 +3,7 @@
 # (programs that trace link the tracer themselves); from the scene it uses the plane's axes.
 gpu_sources = files(
   'vk_context.c',
+  'vk_swapchain.c',
   'gpu_plan.c',
   'gpu_extent.c',
   'gpu_pipelines.c',

@@ -212,6 +212,56 @@ double sweep_polygon_area(const double (*p)[2], int n)
     return 0.5 * a;
 }
 
+void sweep_jitter(uint32_t px, uint32_t py, uint32_t sample, uint32_t samples, double out[2])
+{
+    uint32_t x = px * 1664525u + sample * 2654435761u, y = py * 1013904223u + sample * 2654435761u;
+    uint32_t x1 = x ^ (y >> 16), y1 = y ^ (x >> 16);
+    x1 *= 0x7feb352du;
+    y1 *= 0x846ca68bu;
+    uint32_t x2 = x1 ^ (y1 >> 15), y2 = y1 ^ (x1 >> 15);
+    double u = (double)(x2 & 0xffffu) / 65536.0, v = (double)(y2 & 0xffffu) / 65536.0;
+    if (samples <= 1u) {
+        out[0] = u, out[1] = v;
+        return;
+    }
+    out[0] = ((double)(sample & 1u) + u) * 0.5;
+    out[1] = ((double)((sample >> 1) & 1u) + v) * 0.5;
+}
+
+/* One Sutherland–Hodgman pass: keeps the part of in[0..n) with sign·(x[axis] − bound) ≥ 0. */
+static int clip_axis(const double (*in)[2], int n, int axis, double bound, double sign,
+                     double (*out)[2])
+{
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        const double *a = in[i], *b = in[i + 1 < n ? i + 1 : 0];
+        double da = sign * (a[axis] - bound), db = sign * (b[axis] - bound);
+        if (da >= 0.0) {
+            out[m][0] = a[0], out[m][1] = a[1];
+            m++;
+        }
+        if ((da >= 0.0) != (db >= 0.0)) {
+            double t = da / (da - db);
+            out[m][0] = a[0] + t * (b[0] - a[0]);
+            out[m][1] = a[1] + t * (b[1] - a[1]);
+            m++;
+        }
+    }
+    return m;
+}
+
+double sweep_polygon_box_area(const double (*p)[2], int n, const double lo[2], const double hi[2])
+{
+    double buf[2][SWEEP_MAX_VERTICES + 4][2];
+    if (n < 3 || n > SWEEP_MAX_VERTICES)
+        return 0.0;
+    int m = clip_axis(p, n, 0, lo[0], 1.0, buf[0]);
+    m = clip_axis((const double(*)[2])buf[0], m, 0, hi[0], -1.0, buf[1]);
+    m = clip_axis((const double(*)[2])buf[1], m, 1, lo[1], 1.0, buf[0]);
+    m = clip_axis((const double(*)[2])buf[0], m, 1, hi[1], -1.0, buf[1]);
+    return m >= 3 ? fabs(sweep_polygon_area((const double(*)[2])buf[1], m)) : 0.0;
+}
+
 void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
                           long steps, double *i0, double *i1)
 {

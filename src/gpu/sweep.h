@@ -28,6 +28,8 @@
 #ifndef CAUSTICS_SWEEP_H
 #define CAUSTICS_SWEEP_H
 
+#include <stdint.h>
+
 /* Largest vertex count a sweep polygon may have; the GLSL twin bounds its loops with it.
  * Functions given n outside [1, SWEEP_MAX_VERTICES] (or [3, …] where stated) return zeros. Must equal SWEEP_MAX_VERTICES in shaders/sweep.glsl (a test checks). */
 #define SWEEP_MAX_VERTICES 64
@@ -116,5 +118,18 @@ int sweep_point_in_polygon(const double x[2], const double (*p)[2], int n);
 
 /* Signed shoelace area of a polygon (CCW positive). */
 double sweep_polygon_area(const double (*p)[2], int n);
+
+/* Point of sample `sample` in pixel (px, py), as offsets in [0, 1)²: one cell of a 2 × 2
+ * stratification (the whole pixel when samples is 1) at a position hashed from the pixel and
+ * the sample — where the fragment shader evaluates the larger sweeps (their hulls are drawn
+ * grown by 1.5 pixels so every pixel they touch is shaded whole). */
+void sweep_jitter(uint32_t px, uint32_t py, uint32_t sample, uint32_t samples, double out[2]);
+
+/* Area of convex polygon p (either orientation, repeated vertices allowed, n ≤
+ * SWEEP_MAX_VERTICES) inside the box [lo, hi]: p clipped by the box's four sides
+ * (Sutherland–Hodgman), then the shoelace. Summed over the pixels of an image that covers p it
+ * is p's area, so a flat polygon deposited with this coverage keeps its energy exactly, however
+ * small or thin it is against the pixels. */
+double sweep_polygon_box_area(const double (*p)[2], int n, const double lo[2], const double hi[2]);
 
 #endif

@@ -4,9 +4,9 @@
 Energy: with the direct light off, the image's luminous flux (Σ Y · pixel area, from --stats)
 must match the traced flux of the beams inside the rendered extent: between
 extent_flux · (1 − tol) and (extent_flux + partial_flux) · (1 + tol), for analytic, discrete
-and blend:8 at the default 528×491. tol is 0.5 %, except where features of about a pixel make
-the 4-sample-per-pixel estimate coarser (the prism's few-pixel-wide strips, the brilliant's
-pixel-sized facets): 1.5 %. The images must be finite (nonfinite_pixels = 0), the PNG, PFM
+and blend:8 at the default 528×491, within tol = 0.5 %. (Flat polygons and small records are
+deposited by exact pixel coverage and larger sweeps at jittered points, so neither pixel-sized
+facets nor edges along the pixel grid bias the sum.) The images must be finite (nonfinite_pixels = 0), the PNG, PFM
 and EXR files must exist with their magic numbers, and bad sizes exit 2 with one line.
 
 usage: test_render_models.py CAUSTICS MODELS_DIR OUT_DIR
@@ -18,7 +18,7 @@ import sys
 
 caustics, models, out = sys.argv[1:4]
 passed = failed = 0
-TOLERANCE = {"slab": 0.005, "prism": 0.015, "brilliant": 0.015}
+TOLERANCE = {"slab": 0.005, "prism": 0.005, "brilliant": 0.005}
 
 
 def check(cond, what):

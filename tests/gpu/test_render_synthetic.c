@@ -193,13 +193,25 @@ static void test_still(gpu_renderer *r, const samples3 *o)
     render(r, &f, &a, &st);
     f.integrate = GPU_INTEGRATE_DISCRETE;
     render(r, &f, &b, &st);
-    double worst = 0.0, peak = 0.0;
+    /* Pixels wholly inside or outside the square agree; on its boundary discrete has the exact
+     * pixel coverage and analytic the mean of its jittered samples, within a quarter pixel. */
+    double worst = 0.0, worst_edge = 0.0, peak = 0.0;
+    double dx = 2.0 / a.width, dz = 2.0 / a.height;
     for (long k = 0; k < 3L * a.width * a.height; k++) {
-        worst = fmax(worst, fabs(a.rgb[k] - b.rgb[k]));
+        long pix = k / 3;
+        double x0 = -1 + (double)(pix % a.width) * dx, z0 = -1 + (double)(pix / a.width) * dz;
+        bool edge = (x0 < -half && x0 + dx > -half) || (x0 < half && x0 + dx > half) ||
+                    (z0 < -half && z0 + dz > -half) || (z0 < half && z0 + dz > half);
+        double diff = fabs(a.rgb[k] - b.rgb[k]);
+        if (edge)
+            worst_edge = fmax(worst_edge, diff);
+        else
+            worst = fmax(worst, diff);
         peak = fmax(peak, fabs(b.rgb[k]));
     }
     CHECK(peak > 0.0);
     CHECK(worst <= 1e-4 * peak);
+    CHECK(worst_edge <= 0.5 * peak);
     float c[3];
     pixel_at(&a, f.extent, 0.1, -0.2, c);
     for (int ch = 0; ch < 3; ch++) {
@@ -240,18 +252,6 @@ static void test_white(gpu_renderer *r)
 }
 
 /* Vulkan's standard sample positions (the centre for one sample), in pixel units. */
-static int sample_positions(int samples, double (*pos)[2])
-{
-    static const double four[4][2] = {{0.375, 0.125}, {0.875, 0.375}, {0.125, 0.625},
-                                      {0.625, 0.875}};
-    if (samples == 4) {
-        memcpy(pos, four, sizeof four);
-        return 4;
-    }
-    pos[0][0] = pos[0][1] = 0.5;
-    return 1;
-}
-
 /* The twin's colour at plane point x: the four sweeps of test_twin. */
 static void twin_colour(const double (*p)[4][2], const double *flux, const samples3 *o,
                         const double x[2], double rgb[3])
@@ -295,14 +295,17 @@ static void test_twin(gpu_renderer *r, const samples3 *o)
     gpu_image img = {0};
     gpu_frame_stats st;
     render(r, &f, &img, &st);
-    double worst = 0.0, peak = 0.0, pos[4][2];
-    int n = sample_positions(r->samples, pos);
+    double worst = 0.0, peak = 0.0;
+    int n = r->samples;
     double dx = (f.extent[2] - f.extent[0]) / img.width, dz = (f.extent[3] - f.extent[1]) / img.height;
     for (int pix = 0; pix < img.width * img.height; pix += 7) {
         int i = pix % img.width, j = pix / img.width;
         double rgb[3] = {0, 0, 0};
         for (int k = 0; k < n; k++) {
-            double x[2] = {f.extent[0] + (i + pos[k][0]) * dx, f.extent[1] + (j + pos[k][1]) * dz};
+            /* the shader's jittered sample points, from the twin of its hash */
+            double pos[2];
+            sweep_jitter((uint32_t)i, (uint32_t)j, (uint32_t)k, (uint32_t)n, pos);
+            double x[2] = {f.extent[0] + (i + pos[0]) * dx, f.extent[1] + (j + pos[1]) * dz};
             double one[3] = {0, 0, 0};
             twin_colour((const double (*)[4][2])p, flux, o, x, one);
             for (int c = 0; c < 3; c++)
@@ -313,7 +316,7 @@ static void test_twin(gpu_renderer *r, const samples3 *o)
             peak = fmax(peak, fabs(rgb[c]));
         }
     }
-    printf("analytic vs C twin (%d samples per pixel): worst %.3g of peak %.3g\n", n, worst,
+    printf("analytic vs C twin (%d jittered samples per pixel): worst %.3g of peak %.3g\n", n, worst,
            peak);
     CHECK(peak > 0.0);
     CHECK(worst <= 2e-3 * peak);

@@ -448,6 +448,43 @@ static void bench(void)
     }
 }
 
+/* Exact pixel coverage: the box areas of a polygon over a grid of pixels that covers it sum to
+ * its area (to rounding), whatever its size against the pixels; a single box matches a
+ * brute-force count of grid points inside both; either orientation gives the same. */
+static void test_box_area(void)
+{
+    for (int k = 0; k < 200; k++) {
+        double p[16][2], q[16][2];
+        int m = rng_int(3, 16);
+        make_convex(p, m, rng_uniform(-2, 2), rng_uniform(-2, 2), rng_uniform(0.01, 3.0));
+        for (int i = 0; i < m; i++)
+            q[i][0] = p[m - 1 - i][0], q[i][1] = p[m - 1 - i][1];
+        double cell = rng_uniform(0.05, 1.0), sum = 0.0;
+        for (int i = -80; i < 80; i++)
+            for (int j = -80; j < 80; j++) {
+                double lo[2] = {i * cell, j * cell}, hi[2] = {lo[0] + cell, lo[1] + cell};
+                sum += sweep_polygon_box_area(CONST2(p), m, lo, hi);
+            }
+        double area = fabs(sweep_polygon_area(CONST2(p), m));
+        if (80 * cell > 5.5)
+            CHECK_REL(sum, area, 1e-12);
+        double lo[2] = {rng_uniform(-3, 1), rng_uniform(-3, 1)};
+        double hi[2] = {lo[0] + rng_uniform(0.1, 3), lo[1] + rng_uniform(0.1, 3)};
+        double exact = sweep_polygon_box_area(CONST2(p), m, lo, hi);
+        CHECK_NEAR(sweep_polygon_box_area(CONST2(q), m, lo, hi), exact, 1e-13);
+        long inside = 0, steps = 400;
+        for (long a = 0; a < steps; a++)
+            for (long b = 0; b < steps; b++) {
+                double x[2] = {lo[0] + (a + 0.5) * (hi[0] - lo[0]) / steps,
+                               lo[1] + (b + 0.5) * (hi[1] - lo[1]) / steps};
+                inside += sweep_point_in_polygon(x, CONST2(p), m);
+            }
+        double box = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+        /* grid counting errs by about one cell row along the polygon's boundary */
+        CHECK_NEAR(exact, box * inside / (double)(steps * steps), 2e-2 * box);
+    }
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "--bench") == 0) {
@@ -465,6 +502,7 @@ int main(int argc, char **argv)
     test_hull();
     test_singular();
     test_robust();
+    test_box_area();
     test_glsl_constants(argc > 1 ? argv[1] : "shaders");
     return check_finish();
 }

@@ -1,0 +1,197 @@
+/* The on-screen readout and help, per-frame timings as JSON, and the benchmark. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/json.h"
+#include "view/view_internal.h"
+
+#define TEXT_SCALE 2.0f
+#define WHITE 0xffffffffu
+#define RED 0xff5050ffu /* R in byte 0: 0xff, G 0x50, B 0x50, A 0xff */
+#define YELLOW 0xff60e0ffu
+
+static const char help_text[] =
+    "mouse: left drag orbit, middle drag pan, wheel zoom, right drag light\n"
+    "drop a .gltf / .glb on the window to load it\n"
+    "H / F1     this help\n"
+    "LEFT RIGHT rotate the gem\n"
+    "= -        wavelength count N up / down\n"
+    "M          integration: analytic, discrete, blend\n"
+    "] [        depth up / down\n"
+    ". ,        dispersion scale up / down\n"
+    "UP DOWN    exposure +/- 0.5 EV\n"
+    "A          auto exposure (as caustics render)\n"
+    "P          polarisation on / off\n"
+    "D          direct light and shadow on / off\n"
+    "G          gem mesh on / off\n"
+    "O          readout on / off\n"
+    "T          view from above / perspective\n"
+    "C          reset the camera\n"
+    "S          screenshot to PNG\n"
+    "R          reload the file\n"
+    "ESC Q      quit";
+
+const char *view_mode_name(gpu_integrate mode)
+{
+    return mode == GPU_INTEGRATE_DISCRETE ? "discrete"
+           : mode == GPU_INTEGRATE_BLEND  ? "blend"
+                                          : "analytic";
+}
+
+void view_overlay(view_app *app)
+{
+    const view_settings *s = &app->set;
+    char line[1400];
+    snprintf(line, sizeof line,
+             "fps %.1f  trace %.1f ms  GPU %.1f ms (caustic %.1f ms)  beams %ld  N %d  %s\n"
+             "depth %d  dispersion x%.2f  polarisation %s  EV %+.1f  H: help",
+             app->fps, app->world.trace_ms, app->view_gpu_ms, app->plane_stats.gpu_ms,
+             app->world.trace_ok ? app->world.trace.stats.beams : 0L,
+             app->world.has_samples ? app->world.samples.count : s->wavelengths,
+             view_mode_name(s->integrate), s->depth, s->dispersion_scale,
+             s->polarization_off ? "off" : "on", s->exposure_ev);
+    view_text_vertex *v = app->g.text.mapped;
+    long n = s->overlay_off ? 0
+                            : view_text_panel(v, VIEW_TEXT_MAX_VERTICES, 10, 10, TEXT_SCALE, line,
+                                              WHITE);
+    if (app->message[0])
+        n += view_text_panel(v + n, VIEW_TEXT_MAX_VERTICES - n, 10, 60, TEXT_SCALE, app->message,
+                             app->message_error ? RED : YELLOW);
+    if (s->help)
+        n += view_text_panel(v + n, VIEW_TEXT_MAX_VERTICES - n, 10, 100, TEXT_SCALE, help_text,
+                             WHITE);
+    app->g.text_vertices = n;
+}
+
+cx_status view_timing_add(view_app *app, const view_timing *t, cx_diag *d)
+{
+    if (app->timing_count == app->timing_capacity) {
+        long grown = app->timing_capacity ? 2 * app->timing_capacity : 256;
+        view_timing *more = realloc(app->timings, sizeof *more * (size_t)grown);
+        if (!more)
+            return diag_fail(d, CX_RUNTIME, "out of memory for the timings");
+        app->timings = more;
+        app->timing_capacity = grown;
+    }
+    app->timings[app->timing_count++] = *t;
+    return CX_OK;
+}
+
+static void write_frame(json_writer *w, const view_timing *t)
+{
+    json_object_begin(w);
+    json_kv_int(w, "frame", t->frame);
+    json_kv_number(w, "frame_ms", t->frame_ms);
+    json_kv_bool(w, "drawn", t->drawn);
+    json_kv_bool(w, "retraced", t->retraced);
+    json_kv_bool(w, "reintegrated", t->reintegrated);
+    json_kv_number(w, "trace_ms", t->trace_ms);
+    json_kv_number(w, "plane_ms", t->plane_ms);
+    json_kv_number(w, "plane_gpu_ms", t->plane_gpu_ms);
+    json_kv_number(w, "view_gpu_ms", t->view_gpu_ms);
+    json_kv_int(w, "wavelengths", t->wavelengths);
+    json_kv_int(w, "depth", t->depth);
+    json_kv_string(w, "mode", view_mode_name(t->integrate));
+    json_kv_int(w, "beams", t->beams);
+    json_object_end(w);
+}
+
+cx_status view_write_timings(const view_app *app, const char *path, cx_diag *d)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return diag_fail(d, CX_RUNTIME, "%s: cannot create the timings file", path);
+    json_writer w;
+    json_init(&w, f);
+    json_object_begin(&w);
+    json_kv_string(&w, "device", app->ctx.properties.deviceName);
+    json_kv_string(&w, "scene", app->world.scene.path);
+    json_kv_int(&w, "width", app->sc.extent.width);
+    json_kv_int(&w, "height", app->sc.extent.height);
+    json_kv_int(&w, "plane_size", app->plane.width);
+    json_kv_bool(&w, "error_shown", app->message_error);
+    json_kv_string(&w, "message", app->message);
+    json_key(&w, "frames");
+    json_array_begin(&w);
+    for (long k = 0; k < app->timing_count; k++)
+        write_frame(&w, &app->timings[k]);
+    json_array_end(&w);
+    json_object_end(&w);
+    bool ok = json_finish(&w);
+    ok = fclose(f) == 0 && ok;
+    return ok ? CX_OK : diag_fail(d, CX_RUNTIME, "%s: write failed", path);
+}
+
+/* ---- benchmark ------------------------------------------------------------------------ */
+
+/* Phases by frame: warm-up, camera orbit (a step per frame), light motion (a step per
+ * frame), idle (nothing changes: nothing is drawn), redraw (nothing changes, drawn anyway). */
+#define BENCH_WARMUP 5
+#define BENCH_ORBIT 60
+#define BENCH_LIGHT 30
+#define BENCH_IDLE 60
+#define BENCH_REDRAW 60
+#define ORBIT_START BENCH_WARMUP
+#define LIGHT_START (ORBIT_START + BENCH_ORBIT)
+#define IDLE_START (LIGHT_START + BENCH_LIGHT)
+#define REDRAW_START (IDLE_START + BENCH_IDLE)
+#define BENCH_END (REDRAW_START + BENCH_REDRAW)
+
+cx_status view_bench_script(view_script *s, cx_diag *d)
+{
+    *s = (view_script){0};
+    for (long f = ORBIT_START; f < BENCH_END; f++) {
+        view_action a = {.frame = f, .kind = VIEW_ACTION_REDRAW};
+        if (f < LIGHT_START)
+            a = (view_action){.frame = f, .kind = VIEW_ACTION_ORBIT, .a = 1.0};
+        else if (f < IDLE_START)
+            a = (view_action){.frame = f, .kind = VIEW_ACTION_LIGHT, .a = 1.0};
+        if ((f < IDLE_START || f >= REDRAW_START) && view_script_add(s, &a, d) != CX_OK)
+            return d->status;
+    }
+    view_action quit = {.frame = BENCH_END, .kind = VIEW_ACTION_QUIT};
+    return view_script_add(s, &quit, d);
+}
+
+static int compare_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median_frame_ms(const view_app *app, long first, long end)
+{
+    double v[256];
+    int n = 0;
+    for (long k = 0; k < app->timing_count && n < 256; k++)
+        if (app->timings[k].frame >= first && app->timings[k].frame < end)
+            v[n++] = app->timings[k].frame_ms;
+    if (n == 0)
+        return 0.0;
+    qsort(v, (size_t)n, sizeof v[0], compare_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void view_bench_report(const view_app *app)
+{
+    json_writer w;
+    json_init(&w, stdout);
+    json_object_begin(&w);
+    json_kv_string(&w, "device", app->ctx.properties.deviceName);
+    json_kv_string(&w, "scene", app->world.scene.path);
+    json_kv_int(&w, "width", app->sc.extent.width);
+    json_kv_int(&w, "height", app->sc.extent.height);
+    json_kv_int(&w, "plane_size", app->plane.width);
+    json_kv_int(&w, "wavelengths", app->set.wavelengths);
+    json_kv_int(&w, "depth", app->set.depth);
+    json_kv_string(&w, "mode", view_mode_name(app->set.integrate));
+    json_kv_bool(&w, "vsync", app->desc.vsync);
+    json_kv_number(&w, "orbit_median_ms", median_frame_ms(app, ORBIT_START, LIGHT_START));
+    json_kv_number(&w, "light_median_ms", median_frame_ms(app, LIGHT_START, IDLE_START));
+    json_kv_number(&w, "idle_median_ms", median_frame_ms(app, IDLE_START, REDRAW_START));
+    json_kv_number(&w, "redraw_median_ms", median_frame_ms(app, REDRAW_START, BENCH_END));
+    json_object_end(&w);
+    json_finish(&w);
+    fputc('\n', stdout);
+}
