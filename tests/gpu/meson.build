@@ -25,3 +25,9 @@ test('image_io',
 test('render_models', find_program('python3'),
   args : [files('test_render_models.py'), caustics_exe, models_dir, meson.current_build_dir()],
   env : gpu_test_env, suite : 'gpu', timeout : 600)
+
+# The default scene against its golden image (relative L2, stated in the script).
+test('render_golden', find_program('python3'),
+  args : [files('test_golden.py'), caustics_exe, models_dir,
+          test_data_dir / 'golden/brilliant.pfm', meson.current_build_dir()],
+  env : gpu_test_env, suite : 'gpu', timeout : 300)
