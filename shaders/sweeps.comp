@@ -147,6 +147,17 @@ bool small_record(uint n)
     return size.x * size.y <= GPU_EXACT_MAX_PIXELS;
 }
 
+// True when P_a = P_b (to float rounding of their size): the sweep deposits (Φ_a + Φ_b) / 2A
+// evenly over P, which is the flat polygon's deposit — so no dispersion at N samples renders
+// exactly as one sample does.
+bool still_record(uint n)
+{
+    float tol = 1e-6 * sweep_extent(n);
+    for (uint i = 0u; i < n; i++)
+        if (any(greaterThan(abs(SWEEP_VERTEX_A(i) - SWEEP_VERTEX_B(i)), vec2(tol)))) return false;
+    return true;
+}
+
 // Makes the record EXACT: each side with flux deposits flux.x (a) and flux.y (b) as a flat
 // polygon by exact pixel coverage, over the box of P_a ∪ P_b grown by a pixel. False (record
 // untouched) when a side with flux has no area: a focus, for the splat to take.
@@ -203,7 +214,7 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
 void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
 {
     uint v = rec.vertex_count;
-    if (small_record(v) && build_exact(rec, v, 0.5 * phi)) {
+    if ((small_record(v) || still_record(v)) && build_exact(rec, v, 0.5 * phi)) {
         draws[r] = uvec4(6u, 1u, 0u, first_instance(r));
         return;
     }

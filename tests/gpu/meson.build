@@ -31,3 +31,8 @@ test('render_golden', find_program('python3'),
   args : [files('test_golden.py'), caustics_exe, models_dir,
           test_data_dir / 'golden/brilliant.pfm', meson.current_build_dir()],
   env : gpu_test_env, suite : 'gpu', timeout : 300)
+
+# No dispersion renders as one sample and white; the analytic rainbow has no gaps.
+test('render_spectrum', find_program('python3'),
+  args : [files('test_render_spectrum.py'), caustics_exe, models_dir, meson.current_build_dir()],
+  env : gpu_test_env, suite : 'gpu', timeout : 300)
