@@ -129,6 +129,17 @@ static int keep_triangles(build *b, const int *indices, int triangle_count, cons
     return kept;
 }
 
+/* Triangle t1's corners lie on triangle t0's plane and their normals agree. */
+static bool coplanar(const build *b, int t0, int t1)
+{
+    double dist = 0.0;
+    for (int k = 0; k < 3; k++)
+        dist = fmax(dist, fabs(vec3_dot(b->normal[t0], b->pos[b->tri[3 * t1 + k]]) -
+                               b->offset[t0]));
+    return vec3_dot(b->normal[t0], b->normal[t1]) >= PLANE_COS_MIN &&
+           dist <= PLANE_DIST_REL * b->size;
+}
+
 /* Closed: every undirected edge used exactly twice, in opposite directions. */
 static void link_edges(build *b, int vertex_span)
 {
@@ -148,13 +159,13 @@ static void link_edges(build *b, int vertex_span)
         if (j - i != 2 || b->edges[i].a != b->edges[i + 1].b) {
             b->closed = false;
         } else {
+            /* Each face's triangles must lie on its first triangle's plane: comparing only
+             * neighbours would chain a finely tessellated curved surface (a 10⁶-triangle
+             * sphere's polar caps) into one non-planar, non-simple face. */
             int t0 = b->edges[i].tri, t1 = b->edges[i + 1].tri;
-            double dist = 0.0;
-            for (int k = 0; k < 3; k++)
-                dist = fmax(dist, fabs(vec3_dot(b->normal[t0], b->pos[b->tri[3 * t1 + k]]) -
-                                       b->offset[t0]));
-            if (vec3_dot(b->normal[t0], b->normal[t1]) >= PLANE_COS_MIN &&
-                dist <= PLANE_DIST_REL * b->size)
+            int r0 = find_root(b->group, t0), r1 = find_root(b->group, t1);
+            if (coplanar(b, t0, t1) && coplanar(b, r0, t1) && coplanar(b, r1, t0) &&
+                coplanar(b, r0, r1))
                 join(b->group, t0, t1);
         }
         i = j;

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "trace/trace_internal.h"
 
@@ -269,12 +270,29 @@ static void reset_result(trace_result *r)
     s->pt_count = s->vtx_count = s->piece_count = 0;
 }
 
+/* Bytes one exit beam costs in the result, its polygon (about 8 vertices with labels), path
+ * and batch copy included: a generous estimate for sizing the default budget. */
+#define BYTES_PER_BEAM 1024L
+
+/* TRACE_DEFAULT_MAX_BEAMS, or fewer where a quarter of the physical memory would not hold
+ * them (at least 10 000). */
+static long default_max_beams(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || page <= 0)
+        return TRACE_DEFAULT_MAX_BEAMS;
+    double fit = (double)pages * (double)page / 4.0 / (double)BYTES_PER_BEAM;
+    return fit >= (double)TRACE_DEFAULT_MAX_BEAMS ? TRACE_DEFAULT_MAX_BEAMS
+           : fit < 10000.0                        ? 10000L
+                                                  : (long)fit;
+}
+
 static void init_tracer(trace_tracer *tr, const trace_desc *desc, trace_result *r, vec3 light,
                         double e)
 {
     *tr = (trace_tracer){.desc = desc, .r = r, .s = r->scratch, .st = &r->stats, .status = CX_OK};
     tr->depth = desc->depth > 0 ? desc->depth : TRACE_DEFAULT_DEPTH;
-    tr->max_beams = desc->max_beams > 0 ? desc->max_beams : TRACE_DEFAULT_MAX_BEAMS;
+    tr->max_beams = desc->max_beams > 0 ? desc->max_beams : default_max_beams();
     tr->polarized = !desc->polarization_off;
     tr->plane = desc->scene->plane;
     double min_flux = desc->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : desc->min_flux;
@@ -304,6 +322,7 @@ static void finish_stats(trace_tracer *tr)
     st->energy_error = st->incident_flux > 0.0 ? fabs(trace_sum_value(&bal)) / st->incident_flux
                                                : fabs(trace_sum_value(&bal));
     st->beams = tr->r->beam_count;
+    st->max_beams = tr->max_beams;
     st->traced_samples = tr->desc->samples->count;
 }
 

@@ -44,7 +44,9 @@ typedef struct trace_desc {
     bool polarization_off;         /* true: unpolarised averages at every interface */
     long max_beams;                /* 0 → default: the most exit beams kept; what would
                                       come after is cut off (the tracer is depth first, so
-                                      a spent budget cuts later faces and samples) */
+                                      a spent budget cuts later faces and samples). The
+                                      default is TRACE_DEFAULT_MAX_BEAMS, lowered to what
+                                      a quarter of the physical memory holds */
 } trace_desc;
 
 /* One event of a path: the face and what happened there. */
@@ -104,6 +106,8 @@ typedef struct trace_stats {
     long flood_fallbacks;  /* beams whose pieces needed a clip by every face (see trace_beam.c) */
     double uncovered_flux; /* part of cutoff_flux: beam parts no face receives (cracks between
                               faces planar only to float precision; rounding of the coverage) */
+    double budget_flux;    /* part of cutoff_flux: what the beam budget (max_beams) cut */
+    long max_beams;        /* the budget the run had (the default is derived from memory) */
 } trace_stats;
 
 typedef struct trace_result {

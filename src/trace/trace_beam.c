@@ -141,6 +141,8 @@ static void cut(trace_tracer *tr, double flux, long *counter)
 {
     trace_sum_add(&tr->cutoff, flux);
     (*counter)++;
+    if (counter == &tr->st->cut_by_budget)
+        tr->st->budget_flux += flux;
 }
 
 static bool reserve_exit(trace_tracer *tr, int n, int event_count)
@@ -472,6 +474,42 @@ static int exit_face(const trace_tracer *tr, vec3 c, vec3 d, int skip)
     return best;
 }
 
+/* The same face found by walking over the surface, for casters with many faces where the
+ * scan above, once per beam, would cost faces × beams: from face g the walk steps across the
+ * edge that leads most along d (g facing away from d) or that the ray's point on g's plane
+ * lies farthest beyond; it ends on the face whose polygon holds that point. Walks on convex
+ * polyhedra end in practice; one that has not after `steps` returns -1 (the caller scans). */
+static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int steps)
+{
+    const scene_polyhedron *p = tr->poly;
+    const vec3 *v = tr->s->local;
+    double tol = 1e-9 * tr->scale;
+    for (int step = 0; step < steps; step++) {
+        vec3 n = p->face_planes[g].normal;
+        double den = vec3_dot(n, d);
+        vec3 x = den > 0.0 ? vec3_madd(c, d, (tr->s->plane_d[g] - vec3_dot(n, c)) / den) : c;
+        const int *idx = p->face_vertices + p->face_first[g];
+        int k = p->face_vertex_count[g], best = -1;
+        double best_s = den > 0.0 ? tol : -INFINITY;
+        for (int j = 0; j < k; j++) {
+            vec3 a = v[idx[j]], b = v[idx[(j + 1) % k]];
+            vec3 out = vec3_normalize(vec3_cross(vec3_sub(b, a), n));
+            double s = den > 0.0 ? vec3_dot(vec3_sub(x, a), out) : vec3_dot(out, d);
+            if (s > best_s)
+                best_s = s, best = j;
+        }
+        if (best < 0)
+            return g;
+        g = tr->s->neighbour[p->face_first[g] + best];
+        if (g < 0)
+            return -1;
+    }
+    return -1;
+}
+
+/* Casters with more faces than this find the exit face by walking (exit_face_walk). */
+#define WALK_MIN_FACES 256
+
 /* The pieces tile the beam's cross-section like the faces tile the object's far side, so
  * from the face where the beam's centroid leaves a flood fill across the face edges that the
  * pieces were cut by finds every piece, with one clip per piece. */
@@ -509,7 +547,12 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     const trace_vtx *v = s->vtx + lv->b->vfirst;
     for (int i = 0; i < lv->m; i++)
         c = vec3_add(c, v[i].p);
-    int seed = exit_face(tr, vec3_scale(c, 1.0 / lv->m), lv->b->dir, lv->b->face);
+    c = vec3_scale(c, 1.0 / lv->m);
+    int faces = tr->poly->face_count, seed = -1;
+    if (faces > WALK_MIN_FACES)
+        seed = exit_face_walk(tr, c, lv->b->dir, lv->b->face, 64 + 4 * (int)sqrt((double)faces));
+    if (seed < 0)
+        seed = exit_face(tr, c, lv->b->dir, lv->b->face);
     if (seed >= 0 && front_candidate(tr, lv, seed))
         flood_pieces(tr, lv, seed);
     /* No face past the centroid, or the flood fill left a real part of the beam uncovered (a
@@ -533,7 +576,13 @@ static int cut_pieces(trace_tracer *tr, level *lv)
 static void propagate(trace_tracer *tr, const inner_beam *b)
 {
     trace_scratch *s = tr->s;
-    if (tr->status != CX_OK || !reserve_level(tr, b->vcount))
+    if (tr->status != CX_OK)
+        return;
+    if (budget_spent(tr)) { /* nothing more can be kept: no need to cut the beam up */
+        cut(tr, b->flux, &tr->st->cut_by_budget);
+        return;
+    }
+    if (!reserve_level(tr, b->vcount))
         return;
     int pt_base = s->pt_count, piece_base = s->piece_count;
     vec3 e1, e2;
