@@ -48,10 +48,12 @@ subdir('shaders')
 subdir('src/io')
 subdir('src/gpu')
 subdir('src/view')
+subdir('src/report')
 subdir('src/cli')
 caustics_exe = executable('caustics', cli_sources,
   include_directories : src_inc,
   c_args : cli_c_args,
-  dependencies : [common_dep, scene_dep, optics_dep, trace_dep, io_dep, gpu_dep, view_dep, mc_dep])
+  dependencies : [common_dep, scene_dep, optics_dep, trace_dep, io_dep, gpu_dep, view_dep, mc_dep,
+    report_dep])
 subdir('tools')
 subdir('tests')

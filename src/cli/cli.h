@@ -27,6 +27,7 @@ int cli_view(int argc, char **argv);
 int cli_bench_trace(int argc, char **argv);
 int cli_bench_render(int argc, char **argv);
 int cli_mc(int argc, char **argv);
+int cli_report(int argc, char **argv);
 
 /* Scene overrides given on the command line; zero = none. */
 typedef struct cli_scene_opts {
@@ -67,6 +68,8 @@ typedef struct cli_trace_opts {
     double min_flux;       /* 0 = no cut-off */
     bool polarization_off;
     long max_beams;        /* 0 → TRACE_DEFAULT_MAX_BEAMS */
+    bool wavelengths_auto; /* --wavelengths auto: report_choose_wavelengths picks N */
+    double tolerance;      /* --tolerance, pixels; 0 → REPORT_AUTO_DEFAULT_TOLERANCE */
 } cli_trace_opts;
 
 /* As cli_scene_option, for the tracer options. */

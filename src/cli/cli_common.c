@@ -10,6 +10,7 @@
 
 #include "caustics_config.h"
 #include "io/json.h"
+#include "report/report.h"
 
 bool cli_is_help(const char *arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0; }
 
@@ -73,6 +74,18 @@ cx_status cli_parse_doubles(const char *s, int n, const char *what, double *out,
     return CX_OK;
 }
 
+/* The unit vector along (x, y, z), found after scaling by the largest component so that
+ * huge finite values (1e308) do not overflow the length; false for the zero vector. */
+static bool unit_direction(const double p[3], vec3 *out)
+{
+    double m = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2])));
+    if (!(m > 0.0) || !isfinite(m))
+        return false;
+    vec3 s = vec3_make(p[0] / m, p[1] / m, p[2] / m);
+    *out = vec3_scale(s, 1.0 / vec3_length(s));
+    return true;
+}
+
 static cx_status parse_plane(cli_scene_opts *o, const char *v, cx_diag *d)
 {
     if (strncmp(v, "y=", 2) == 0) {
@@ -85,13 +98,15 @@ static cx_status parse_plane(cli_scene_opts *o, const char *v, cx_diag *d)
         double p[4];
         if (cli_parse_doubles(v, 4, "--plane nx,ny,nz,d", p, d) != CX_OK)
             return d->status;
-        vec3 n = vec3_make(p[0], p[1], p[2]);
-        double len = vec3_length(n);
-        if (!(len > 0.0) || !isfinite(len))
+        double len = vec3_length(vec3_make(p[0], p[1], p[2]));
+        if (!unit_direction(p, &o->plane_normal))
             return diag_fail(d, CX_INPUT, "--plane: the normal (%g, %g, %g) has no direction",
                              p[0], p[1], p[2]);
-        o->plane_normal = vec3_scale(n, 1.0 / len);
-        o->plane_d = p[3] / len;
+        /* D / |N|, by the unit normal's dot with N (no overflow of |N|) */
+        o->plane_d = isfinite(len) ? p[3] / len
+                                   : p[3] / vec3_dot(o->plane_normal, vec3_make(p[0], p[1], p[2]));
+        if (!isfinite(o->plane_d) || fabs(o->plane_d) > 1e12)
+            return diag_fail(d, CX_INPUT, "--plane: the distance %g is not within 1e12", o->plane_d);
     }
     o->has_plane = true;
     return CX_OK;
@@ -105,13 +120,10 @@ int cli_scene_option(cli_scene_opts *o, int argc, char **argv, int *i, cx_diag *
         double p[3];
         if (cli_option_value(argc, argv, i, &v, d) || cli_parse_doubles(v, 3, arg, p, d))
             return -1;
-        vec3 dir = vec3_make(p[0], p[1], p[2]);
-        double len = vec3_length(dir);
-        if (!(len > 1e-300) || !isfinite(len)) {
+        if (!unit_direction(p, &o->light_dir)) {
             diag_fail(d, CX_INPUT, "--light-dir: (%g, %g, %g) has no direction", p[0], p[1], p[2]);
             return -1;
         }
-        o->light_dir = vec3_scale(dir, 1.0 / len);
         o->has_light_dir = true;
         return 1;
     }
@@ -226,8 +238,13 @@ static cx_status parse_lambdas(cli_trace_opts *o, const char *v, cx_diag *d)
 
 static cx_status parse_trace_value(cli_trace_opts *o, const char *a, const char *v, cx_diag *d)
 {
-    if (strcmp(a, "--wavelengths") == 0)
-        return cli_parse_int(v, 1, OPTICS_MAX_SAMPLES, a, &o->wavelengths, d);
+    if (strcmp(a, "--wavelengths") == 0) {
+        o->wavelengths_auto = strcmp(v, "auto") == 0;
+        return o->wavelengths_auto ? CX_OK
+                                   : cli_parse_int(v, 1, OPTICS_MAX_SAMPLES, a, &o->wavelengths, d);
+    }
+    if (strcmp(a, "--tolerance") == 0)
+        return cli_parse_double(v, 1e-3, 1e3, a, &o->tolerance, d);
     if (strcmp(a, "--lambdas") == 0)
         return parse_lambdas(o, v, d);
     if (strcmp(a, "--depth") == 0)
@@ -247,7 +264,8 @@ static cx_status parse_trace_value(cli_trace_opts *o, const char *a, const char 
 int cli_trace_option(cli_trace_opts *o, int argc, char **argv, int *i, cx_diag *d)
 {
     static const char *const names[] = {"--wavelengths", "--lambdas",       "--depth",
-                                        "--min-flux",    "--polarization", "--max-beams"};
+                                        "--min-flux",    "--polarization", "--max-beams",
+                                        "--tolerance"};
     const char *a = argv[*i], *v = NULL;
     bool known = false;
     for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
@@ -266,6 +284,9 @@ const char *cli_trace_options_help(void)
         snprintf(help, sizeof help,
                  "  --wavelengths N      N wavelength samples spread over 380-780 nm (default 3);\n"
                  "                       one is traced when nothing depends on the wavelength\n"
+                 "  --wavelengths auto   the smallest N whose neighbouring samples' polygons\n"
+                 "                       move at most --tolerance T pixels (default %g) on the\n"
+                 "                       plane, from a 16-sample pilot trace\n"
                  "  --lambdas L1,L2,...  explicit wavelengths in nm, increasing, 380..780\n"
                  "  --depth D            interactions inside per path, 1..%d (default %d)\n"
                  "  --min-flux F         cut beams under F x incident flux, 0..1 (default %g;\n"
@@ -273,7 +294,8 @@ const char *cli_trace_options_help(void)
                  "  --polarization on|off  track Stokes vectors (on, default) or use unpolarised\n"
                  "                       Fresnel averages\n"
                  "  --max-beams N        exit-beam budget (default %ld); what it cuts is counted\n",
-                 TRACE_MAX_DEPTH, TRACE_DEFAULT_DEPTH, TRACE_DEFAULT_MIN_FLUX,
+                 REPORT_AUTO_DEFAULT_TOLERANCE, TRACE_MAX_DEPTH, TRACE_DEFAULT_DEPTH,
+                 TRACE_DEFAULT_MIN_FLUX,
                  (long)TRACE_DEFAULT_MAX_BEAMS);
     return help;
 }
@@ -295,10 +317,27 @@ cx_status cli_caster_iors(const cli_scene_opts *o, const scene *s, optics_ior_mo
     return CX_OK;
 }
 
+/* --wavelengths auto (DESIGN §9): the count from a pilot trace with the same options. */
+static cx_status choose_wavelengths(const cli_trace_opts *o, const scene *s,
+                                    const optics_ior_model *iors, int *count, cx_diag *d)
+{
+    double min_flux = !o->has_min_flux ? 0.0 : o->min_flux > 0.0 ? o->min_flux : -1.0;
+    report_auto_desc ad = {.scene = s, .ior = iors, .depth = (int)o->depth, .min_flux = min_flux,
+                           .polarization_off = o->polarization_off, .tolerance_px = o->tolerance};
+    report_auto_result r;
+    if (report_choose_wavelengths(&ad, &r, d) != CX_OK)
+        return d->status;
+    *count = r.wavelengths;
+    return CX_OK;
+}
+
 cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optics_ior_model *iors,
                             optics_samples *samples, trace_desc *desc, cx_diag *d)
 {
     optics_samples_desc sd = {.count = o->wavelengths ? (int)o->wavelengths : 3};
+    if (o->wavelengths_auto && o->lambda_count == 0 &&
+        choose_wavelengths(o, s, iors, &sd.count, d) != CX_OK)
+        return d->status;
     if (o->lambda_count > 0)
         sd = (optics_samples_desc){.count = o->lambda_count, .lambdas = o->lambdas};
     else if (!trace_needs_dispersion(s, iors))
@@ -339,6 +378,8 @@ void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_
     json_kv_int(w, "cut_by_depth", st->cut_by_depth);
     json_kv_int(w, "cut_by_flux", st->cut_by_flux);
     json_kv_int(w, "cut_by_budget", st->cut_by_budget);
+    json_kv_number(w, "budget_flux", st->budget_flux);
+    json_kv_int(w, "max_beams", st->max_beams);
     json_kv_int(w, "cut_by_sliver", st->cut_by_sliver);
     json_kv_int(w, "missed_plane", st->missed_plane);
     json_kv_int(w, "blend_nonconvex", st->blend_nonconvex);

@@ -1,5 +1,6 @@
 /* caustics render [SCENE] -o out.png: trace the scene, render the plane headless, write the
  * images and the stats. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,6 +73,10 @@ static cx_status parse_extent(const char *v, render_opts *o, cx_diag *d)
         return d->status;
     if (o->extent[0] == o->extent[2] || o->extent[1] == o->extent[3])
         return diag_fail(d, CX_INPUT, "--extent: '%s' is empty", v);
+    /* the GPU works in floats relative to the casters: keep corners and spans finite there */
+    for (int k = 0; k < 4; k++)
+        if (!(fabs(o->extent[k]) <= 1e12))
+            return diag_fail(d, CX_INPUT, "--extent: '%s' is not within 1e12 of the origin", v);
     o->has_extent = true;
     return CX_OK;
 }

@@ -18,6 +18,7 @@ static const cli_command commands[] = {
     {"view", cli_view, "open the interactive viewer"},
     {"bench", cli_bench, "print timings of the tracer and the renderer"},
     {"mc", cli_mc, "spectral Monte Carlo reference image of the caustic (CPU)"},
+    {"report", cli_report, "error against run time of every mode: table, plot, contact sheet"},
 };
 
 static void print_usage(FILE *out)

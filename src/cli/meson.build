@@ -9,6 +9,7 @@ cli_sources = files(
   'bench_render.c',
   'cmd_view.c',
   'cmd_mc.c',
+  'cmd_report.c',
 )
 cli_c_args = ['-DCAUSTICS_SOURCE_DIR="' + meson.project_source_root() + '"']
 # The executable itself is declared at the top level so that it lands at build/caustics.
