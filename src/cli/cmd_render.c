@@ -12,6 +12,9 @@
 #include "io/json.h"
 #include "trace/trace.h"
 
+/* Written to the working directory when no output is named. */
+#define RENDER_DEFAULT_PNG "caustics.png"
+
 typedef struct render_opts {
     cli_scene_opts scene;
     const char *png, *pfm, *exr, *stats;
@@ -30,9 +33,9 @@ typedef struct render_opts {
 static void print_help(FILE *out)
 {
     fprintf(out,
-            "usage: caustics render [SCENE] -o OUT.png [OPTIONS]\n\n"
+            "usage: caustics render [SCENE] [-o OUT.png] [OPTIONS]\n\n"
             "Traces SCENE (default %s) and renders the caustic on its plane, headless.\n\n"
-            "  -o FILE              tone-mapped sRGB PNG\n"
+            "  -o FILE              tone-mapped sRGB PNG (default %s when no output is given)\n"
             "  --pfm FILE           linear float image, Portable Float Map\n"
             "  --exr FILE           linear float image, OpenEXR (uncompressed)\n"
             "  --stats FILE.json    energy balance, extent and stage times\n"
@@ -43,7 +46,8 @@ static void print_help(FILE *out)
             "  --exposure EV|auto   PNG exposure in stops, or auto (default: the median\n"
             "                       luminance to mid grey, highlights rolled off)\n"
             "  --device N           Vulkan device index (default: first discrete GPU)\n%s%s",
-            CLI_DEFAULT_SCENE, GPU_DEFAULT_WIDTH, GPU_DEFAULT_HEIGHT, cli_trace_options_help(),
+            CLI_DEFAULT_SCENE, RENDER_DEFAULT_PNG, GPU_DEFAULT_WIDTH, GPU_DEFAULT_HEIGHT,
+            cli_trace_options_help(),
             cli_scene_options_help());
 }
 
@@ -180,7 +184,7 @@ static cx_status parse_args(int argc, char **argv, render_opts *o, cx_diag *d)
             return d->status;
     }
     if (!o->png && !o->pfm && !o->exr && !o->stats)
-        return diag_fail(d, CX_INPUT, "render: nothing to write (give -o, --pfm, --exr or --stats)");
+        o->png = RENDER_DEFAULT_PNG;
     return CX_OK;
 }
 
