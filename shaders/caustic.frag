@@ -18,12 +18,17 @@ uint g_pa, g_pb;
 vec2 g_origin;
 #define SWEEP_VERTEX_A(i) (plane[g_pa + (i)] - g_origin)
 #define SWEEP_VERTEX_B(i) (plane[g_pb + (i)] - g_origin)
+#ifdef CAUSTIC_PER_PIXEL
+#define SWEEP_BOX_AREA
+#endif
 #include "sweep.glsl"
 
+#ifdef CAUSTIC_PER_PIXEL
+// Records deposited by exact pixel coverage: flat polygons at t (discrete, blend) and the
+// two flat polygons of small or still sweeps.
 void main()
 {
     gpu_sweep rec = sweeps[v_record];
-    vec3 rgb;
     g_pa = rec.poly_a;
     g_pb = rec.poly_b;
     g_origin = rec.origin;
@@ -31,32 +36,44 @@ void main()
     vec2 pixel_hi = pixel_point(floor(gl_FragCoord.xy) + 1.0) - rec.origin;
     vec2 box_lo = min(pixel_lo, pixel_hi), box_hi = max(pixel_lo, pixel_hi);
     float pixel_area = (box_hi.x - box_lo.x) * (box_hi.y - box_lo.y);
+    vec3 rgb;
     if (rec.kind == GPU_SWEEP_POLY) {
-        float coverage = rec.exact == 1u
-                             ? sweep_polygon_box_area(v_t, rec.vertex_count, box_lo, box_hi) / pixel_area
-                             : 1.0;
+        float coverage = sweep_polygon_box_area(v_t, rec.vertex_count, box_lo, box_hi);
         rgb = (rec.colour_a.rgb * (rec.colour_a.w * (1.0 - v_t)) +
-               rec.colour_b.rgb * (rec.colour_b.w * v_t)) * coverage;
-    } else if (rec.kind == GPU_SWEEP_EXACT) {
+               rec.colour_b.rgb * (rec.colour_b.w * v_t)) * (coverage / pixel_area);
+    } else {
         float a = rec.colour_a.w != 0.0 ? sweep_polygon_box_area(0.0, rec.vertex_count, box_lo, box_hi) : 0.0;
         float b = rec.colour_b.w != 0.0 ? sweep_polygon_box_area(1.0, rec.vertex_count, box_lo, box_hi) : 0.0;
         rgb = (rec.colour_a.rgb * (rec.colour_a.w * a) + rec.colour_b.rgb * (rec.colour_b.w * b)) /
               pixel_area;
-    } else {
-#ifdef CAUSTIC_PER_PIXEL
-        rgb = vec3(0.0); // never drawn by the per-pixel pipeline
+    }
+    out_colour = vec4(rgb, 0.0);
+}
 #else
+// Records shaded per sample: analytic sweeps (jittered where their hull is grown), splats,
+// and flat polygons too many-sided for exact coverage.
+void main()
+{
+    gpu_sweep rec = sweeps[v_record];
+    vec3 rgb;
+    if (rec.kind == GPU_SWEEP_POLY) {
+        rgb = rec.colour_a.rgb * (rec.colour_a.w * (1.0 - v_t)) +
+              rec.colour_b.rgb * (rec.colour_b.w * v_t);
+    } else {
         vec2 w = vec2(rec.colour_a.w, rec.colour_b.w), it = vec2(0.0);
         if (w != vec2(0.0)) {
-            vec2 x = pixel_point(floor(gl_FragCoord.xy) + (jittered_record(rec)
-                                                                 ? sweep_jitter(uvec2(gl_FragCoord.xy),
-                                                                                uint(gl_SampleID), pc.samples)
-                                                                 : gl_SamplePosition));
+            g_pa = rec.poly_a;
+            g_pb = rec.poly_b;
+            g_origin = rec.origin;
+            vec2 offset = jittered_record(rec)
+                              ? sweep_jitter(uvec2(gl_FragCoord.xy), uint(gl_SampleID), pc.samples)
+                              : gl_SamplePosition;
+            vec2 x = pixel_point(floor(gl_FragCoord.xy) + offset);
             it = sweep_coverage(x - rec.origin, rec.vertex_count);
         }
         rgb = rec.colour_a.rgb * (w.x * it.x + rec.spread.x) +
               rec.colour_b.rgb * (w.y * it.y + rec.spread.y);
-#endif
     }
     out_colour = vec4(rgb, 0.0);
 }
+#endif

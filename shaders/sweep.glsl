@@ -204,6 +204,7 @@ vec2 sweep_jitter(uvec2 pixel, uint sample_id, uint samples)
     return (cell + u) * 0.5;
 }
 
+#ifdef SWEEP_BOX_AREA // only where it is used: its state would cost every shader
 // Area of the convex polygon P(t) = lerp(A, B, t) inside the box [lo, hi]; the twin of
 // sweep_polygon_box_area in sweep.c. The same Sutherland–Hodgman clip by the box's four sides,
 // streamed: each stage passes its output vertices straight to the next and the last stage
@@ -271,5 +272,7 @@ float sweep_polygon_box_area(float t, uint n, vec2 lo, vec2 hi)
     sweep_clip_close3();
     return abs(0.5 * sweep_clip_area);
 }
+
+#endif // SWEEP_BOX_AREA
 
 #endif
