@@ -108,8 +108,7 @@ static cx_status create_image(gpu_renderer *r, VkSampleCountFlagBits samples,
     VkMemoryAllocateInfo alloc = {.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
                                   .allocationSize = req.size,
                                   .memoryTypeIndex = (uint32_t)type};
-    if (vk_check(vkAllocateMemory(ctx->device, &alloc, NULL, out.memory), "vkAllocateMemory",
-                 d) != CX_OK ||
+    if (vk_memory_allocate(ctx, &alloc, out.memory, d) != CX_OK ||
         vk_check(vkBindImageMemory(ctx->device, *out.image, *out.memory, 0),
                  "vkBindImageMemory", d) != CX_OK)
         return d->status;

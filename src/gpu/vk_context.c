@@ -119,6 +119,26 @@ static bool validation_wanted(const vk_context_desc *desc)
     return desc->validation || (env && strcmp(env, "1") == 0);
 }
 
+cx_status vk_memory_allocate(const vk_context *ctx, const VkMemoryAllocateInfo *info,
+                             VkDeviceMemory *memory, cx_diag *d)
+{
+    if (ctx->allocation_limit > 0 && info->allocationSize > ctx->allocation_limit)
+        return diag_fail(d, CX_RUNTIME,
+                         "vkAllocateMemory failed: VK_ERROR_OUT_OF_DEVICE_MEMORY (an allocation of "
+                         "%llu bytes, over CAUSTICS_GPU_ALLOCATION_LIMIT=%llu)",
+                         (unsigned long long)info->allocationSize,
+                         (unsigned long long)ctx->allocation_limit);
+    return vk_check(vkAllocateMemory(ctx->device, info, NULL, memory), "vkAllocateMemory", d);
+}
+
+static VkDeviceSize allocation_limit(void)
+{
+    const char *env = getenv("CAUSTICS_GPU_ALLOCATION_LIMIT");
+    char *end = NULL;
+    unsigned long long v = env ? strtoull(env, &end, 10) : 0;
+    return env && end != env && *end == '\0' ? (VkDeviceSize)v : 0;
+}
+
 static cx_status check_loader(cx_diag *d)
 {
     uint32_t version = 0;
@@ -352,7 +372,7 @@ cx_status vk_context_create(const vk_context_desc *desc, vk_context *ctx, cx_dia
 {
     static const vk_context_desc zero;
     desc = desc ? desc : &zero;
-    *ctx = (vk_context){0};
+    *ctx = (vk_context){.allocation_limit = allocation_limit()};
     if (create_instance(desc, ctx, d) != CX_OK || create_messenger(ctx, d) != CX_OK)
         goto fail;
     if (desc->create_surface &&
@@ -429,8 +449,7 @@ static cx_status allocate_buffer_memory(const vk_context *ctx, const vk_buffer_d
     VkMemoryAllocateInfo info = {.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
                                  .allocationSize = req.size,
                                  .memoryTypeIndex = (uint32_t)type};
-    if (vk_check(vkAllocateMemory(ctx->device, &info, NULL, &b->memory), "vkAllocateMemory",
-                 d) != CX_OK ||
+    if (vk_memory_allocate(ctx, &info, &b->memory, d) != CX_OK ||
         vk_check(vkBindBufferMemory(ctx->device, b->buffer, b->memory, 0),
                  "vkBindBufferMemory", d) != CX_OK)
         return d->status;

@@ -52,6 +52,7 @@ typedef struct vk_context {
     uint32_t timestamp_valid_bits;      /* 0: the queue has no timestamps */
     bool sample_rate_shading;           /* the feature is enabled (multisampled targets) */
     int message_count;                  /* validation warnings + errors */
+    VkDeviceSize allocation_limit;      /* 0: none; else no allocation above it (tests) */
     PFN_vkSetDebugUtilsObjectNameEXT set_object_name;
 } vk_context;
 
@@ -83,6 +84,13 @@ typedef struct vk_buffer {
 cx_status vk_buffer_create(const vk_context *ctx, const vk_buffer_desc *desc, vk_buffer *b,
                            cx_diag *d);
 void vk_buffer_destroy(const vk_context *ctx, vk_buffer *b);
+
+/* vkAllocateMemory, checked. Tests make it fail: with the environment variable
+ * CAUSTICS_GPU_ALLOCATION_LIMIT=BYTES, every allocation larger than BYTES fails as the device
+ * would when out of memory, so the out-of-memory paths (exit 1, one line, nothing leaked) are
+ * exercised on any device. */
+cx_status vk_memory_allocate(const vk_context *ctx, const VkMemoryAllocateInfo *info,
+                             VkDeviceMemory *memory, cx_diag *d);
 
 /* A memory type index with all of `required` among those allowed by type_bits, preferring
  * one that also has `preferred`; -1 when none fits. */

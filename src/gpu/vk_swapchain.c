@@ -83,8 +83,7 @@ static cx_status create_depth(const vk_context *ctx, vk_swapchain *sc, cx_diag *
     VkMemoryAllocateInfo alloc = {.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
                                   .allocationSize = req.size,
                                   .memoryTypeIndex = (uint32_t)type};
-    if (vk_check(vkAllocateMemory(ctx->device, &alloc, NULL, &sc->depth_memory),
-                 "vkAllocateMemory", d) != CX_OK ||
+    if (vk_memory_allocate(ctx, &alloc, &sc->depth_memory, d) != CX_OK ||
         vk_check(vkBindImageMemory(ctx->device, sc->depth, sc->depth_memory, 0),
                  "vkBindImageMemory", d) != CX_OK)
         return d->status;

@@ -7,7 +7,8 @@ extent_flux · (1 − tol) and (extent_flux + partial_flux) · (1 + tol), for an
 and blend:8 at the default 528×491, within tol = 0.5 %. (Flat polygons and small records are
 deposited by exact pixel coverage and larger sweeps at jittered points, so neither pixel-sized
 facets nor edges along the pixel grid bias the sum.) The images must be finite (nonfinite_pixels = 0), the PNG, PFM
-and EXR files must exist with their magic numbers, and bad sizes exit 2 with one line.
+and EXR files must exist with their magic numbers, bad sizes exit 2 with one line, and a GPU allocation that
+fails exits 1 with one line and leaks nothing.
 
 usage: test_render_models.py CAUSTICS MODELS_DIR OUT_DIR
 """
@@ -66,6 +67,17 @@ for bad in (["--width", "0"], ["--height", "16385"], ["--integrate", "blend:0"],
             ["--extent", "0,0,0,1"], ["--direct", "maybe"]):
     p = render(os.path.join(models, "slab.gltf"), "-o", png, *bad)
     check(p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, f"{bad}: {p.stderr}")
+
+# A failed GPU allocation (forced by the allocation limit at each of the renderer's sizes of
+# allocation): exit 1, one line, and nothing leaked — the validation layer, on, would report
+# any object left at device destruction on stderr.
+for limit in ("10000", "1000000", "5000000"):
+    env = dict(os.environ, CAUSTICS_VALIDATION="1", CAUSTICS_GPU_ALLOCATION_LIMIT=limit)
+    p = subprocess.run([caustics, "render", os.path.join(models, "brilliant.gltf"), "-o", png],
+                       capture_output=True, text=True, timeout=300, env=env)
+    lines = p.stderr.strip().splitlines()
+    check(p.returncode == 1 and len(lines) == 1 and "OUT_OF_DEVICE_MEMORY" in p.stderr,
+          f"allocation limit {limit}: exit {p.returncode}, stderr {p.stderr!r}")
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
