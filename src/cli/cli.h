@@ -12,6 +12,7 @@
 
 #include "common/diag.h"
 #include "common/vec3.h"
+#include "gpu/gpu_render.h"
 #include "io/json.h"
 #include "optics/optics.h"
 #include "scene/scene.h"
@@ -98,6 +99,11 @@ cx_status cli_parse_int(const char *s, long lo, long hi, const char *what, long 
 cx_status cli_parse_doubles(const char *s, int n, const char *what, double *out, cx_diag *d);
 /* The value of option argv[*i]: advances *i, or fails when it is missing. */
 cx_status cli_option_value(int argc, char **argv, int *i, const char **value, cx_diag *d);
+/* "on" or "off" (*off set accordingly); anything else is CX_INPUT naming the option. */
+cx_status cli_parse_off(const char *v, const char *what, bool *off, cx_diag *d);
+/* analytic | discrete | blend:K (K in 1..GPU_MAX_BLEND_K) | blend (the default K: *blend_k 0). */
+cx_status cli_parse_integrate(const char *v, const char *what, gpu_integrate *mode, int *blend_k,
+                              cx_diag *d);
 /* 1 when arg is -h or --help. */
 bool cli_is_help(const char *arg);
 

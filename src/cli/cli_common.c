@@ -14,6 +14,38 @@
 
 bool cli_is_help(const char *arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0; }
 
+cx_status cli_parse_off(const char *v, const char *what, bool *off, cx_diag *d)
+{
+    if (strcmp(v, "on") != 0 && strcmp(v, "off") != 0)
+        return diag_fail(d, CX_INPUT, "%s: '%s' is neither on nor off", what, v);
+    *off = strcmp(v, "off") == 0;
+    return CX_OK;
+}
+
+cx_status cli_parse_integrate(const char *v, const char *what, gpu_integrate *mode, int *blend_k,
+                              cx_diag *d)
+{
+    *blend_k = 0;
+    if (strcmp(v, "analytic") == 0) {
+        *mode = GPU_INTEGRATE_ANALYTIC;
+    } else if (strcmp(v, "discrete") == 0) {
+        *mode = GPU_INTEGRATE_DISCRETE;
+    } else if (strcmp(v, "blend") == 0) {
+        *mode = GPU_INTEGRATE_BLEND;
+    } else if (strncmp(v, "blend:", 6) == 0) {
+        long k;
+        char what_k[64];
+        snprintf(what_k, sizeof what_k, "%s blend:K", what);
+        if (cli_parse_int(v + 6, 1, GPU_MAX_BLEND_K, what_k, &k, d) != CX_OK)
+            return d->status;
+        *mode = GPU_INTEGRATE_BLEND;
+        *blend_k = (int)k;
+    } else {
+        return diag_fail(d, CX_INPUT, "%s: '%s' is not analytic, discrete or blend:K", what, v);
+    }
+    return CX_OK;
+}
+
 cx_status cli_option_value(int argc, char **argv, int *i, const char **value, cx_diag *d)
 {
     if (*i + 1 >= argc)
@@ -255,10 +287,7 @@ static cx_status parse_trace_value(cli_trace_opts *o, const char *a, const char 
     }
     if (strcmp(a, "--max-beams") == 0)
         return cli_parse_int(v, 1, 50000000, a, &o->max_beams, d);
-    if (strcmp(v, "on") != 0 && strcmp(v, "off") != 0) /* --polarization */
-        return diag_fail(d, CX_INPUT, "--polarization: '%s' is neither on nor off", v);
-    o->polarization_off = strcmp(v, "off") == 0;
-    return CX_OK;
+    return cli_parse_off(v, a, &o->polarization_off, d); /* --polarization */
 }
 
 int cli_trace_option(cli_trace_opts *o, int argc, char **argv, int *i, cx_diag *d)

@@ -72,9 +72,8 @@ static cx_status parse_seed(const char *v, unsigned long long *seed, cx_diag *d)
 static cx_status parse_word(mc_cli *c, const char *opt, const char *v, cx_diag *d)
 {
     if (strcmp(opt, "--polarization") == 0) {
-        if (strcmp(v, "on") != 0 && strcmp(v, "off") != 0)
-            return diag_fail(d, CX_INPUT, "--polarization: '%s' is not on or off", v);
-        c->desc.polarization_off = strcmp(v, "off") == 0;
+        if (cli_parse_off(v, opt, &c->desc.polarization_off, d) != CX_OK)
+            return d->status;
     } else if (strcmp(opt, "--spectrum") == 0) {
         if (strcmp(v, "d65") != 0 && strcmp(v, "equal") != 0)
             return diag_fail(d, CX_INPUT, "--spectrum: '%s' is not d65 or equal", v);

@@ -53,24 +53,6 @@ static void print_help(FILE *out)
 
 /* ---- options -------------------------------------------------------------------------- */
 
-static cx_status parse_integrate(const char *v, render_opts *o, cx_diag *d)
-{
-    if (strcmp(v, "analytic") == 0) {
-        o->integrate = GPU_INTEGRATE_ANALYTIC;
-    } else if (strcmp(v, "discrete") == 0) {
-        o->integrate = GPU_INTEGRATE_DISCRETE;
-    } else if (strncmp(v, "blend:", 6) == 0) {
-        long k;
-        if (cli_parse_int(v + 6, 1, GPU_MAX_BLEND_K, "--integrate blend:K", &k, d) != CX_OK)
-            return d->status;
-        o->integrate = GPU_INTEGRATE_BLEND;
-        o->blend_k = (int)k;
-    } else {
-        return diag_fail(d, CX_INPUT, "--integrate: '%s' is not analytic, discrete or blend:K", v);
-    }
-    return CX_OK;
-}
-
 static cx_status parse_extent(const char *v, render_opts *o, cx_diag *d)
 {
     if (cli_parse_doubles(v, 4, "--extent X0,Z0,X1,Z1", o->extent, d) != CX_OK)
@@ -82,14 +64,6 @@ static cx_status parse_extent(const char *v, render_opts *o, cx_diag *d)
         if (!(fabs(o->extent[k]) <= 1e12))
             return diag_fail(d, CX_INPUT, "--extent: '%s' is not within 1e12 of the origin", v);
     o->has_extent = true;
-    return CX_OK;
-}
-
-static cx_status parse_switch(const char *v, const char *what, bool *off, cx_diag *d)
-{
-    if (strcmp(v, "on") != 0 && strcmp(v, "off") != 0)
-        return diag_fail(d, CX_INPUT, "%s: '%s' is not on or off", what, v);
-    *off = strcmp(v, "off") == 0;
     return CX_OK;
 }
 
@@ -149,9 +123,9 @@ static cx_status parse_valued(const char *arg, const char *v, render_opts *o, cx
     if (!strcmp(arg, "--extent"))
         return parse_extent(v, o, d);
     if (!strcmp(arg, "--integrate"))
-        return parse_integrate(v, o, d);
+        return cli_parse_integrate(v, arg, &o->integrate, &o->blend_k, d);
     if (!strcmp(arg, "--direct"))
-        return parse_switch(v, arg, &o->direct_off, d);
+        return cli_parse_off(v, arg, &o->direct_off, d);
     if (!strcmp(arg, "--exposure"))
         return parse_exposure(v, o, d);
     o->has_device = true; /* --device */

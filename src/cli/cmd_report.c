@@ -119,19 +119,11 @@ static void print_help(void)
 static cx_status parse_mode(const char *v, mode_spec *m, cx_diag *d)
 {
     *m = (mode_spec){0};
-    snprintf(m->name, sizeof m->name, "%s", v);
-    if (strcmp(v, "analytic") == 0)
-        m->integrate = GPU_INTEGRATE_ANALYTIC;
-    else if (strcmp(v, "discrete") == 0)
-        m->integrate = GPU_INTEGRATE_DISCRETE;
-    else if (strncmp(v, "blend:", 6) == 0) {
-        long k;
-        if (cli_parse_int(v + 6, 1, GPU_MAX_BLEND_K, "--modes blend:K", &k, d) != CX_OK)
-            return d->status;
-        m->integrate = GPU_INTEGRATE_BLEND;
-        m->blend_k = (int)k;
-    } else
-        return diag_fail(d, CX_INPUT, "--modes: '%s' is not analytic, discrete or blend:K", v);
+    snprintf(m->name, sizeof m->name, "%.*s", (int)sizeof m->name - 1, v);
+    gpu_integrate mode;
+    if (cli_parse_integrate(v, "--modes", &mode, &m->blend_k, d) != CX_OK)
+        return d->status;
+    m->integrate = mode;
     return CX_OK;
 }
 

@@ -78,22 +78,13 @@ static cx_status parse_size(const char *v, view_desc *o, cx_diag *d)
     return CX_OK;
 }
 
-static cx_status parse_on_off(const char *v, const char *what, bool *off, cx_diag *d)
-{
-    if (strcmp(v, "on") != 0 && strcmp(v, "off") != 0)
-        return diag_fail(d, CX_INPUT, "%s: '%s' is not on or off", what, v);
-    *off = strcmp(v, "off") == 0;
-    return CX_OK;
-}
-
 static cx_status parse_mode(const char *v, view_desc *o, cx_diag *d)
 {
-    o->integrate = !strcmp(v, "analytic")   ? GPU_INTEGRATE_ANALYTIC
-                   : !strcmp(v, "discrete") ? GPU_INTEGRATE_DISCRETE
-                   : !strcmp(v, "blend")    ? GPU_INTEGRATE_BLEND
-                                            : -1;
-    if (o->integrate < 0)
-        return diag_fail(d, CX_INPUT, "--integrate: '%s' is not analytic, discrete or blend", v);
+    gpu_integrate mode;
+    int blend_k;
+    if (cli_parse_integrate(v, "--integrate", &mode, &blend_k, d) != CX_OK)
+        return d->status;
+    o->integrate = (int)mode;
     return CX_OK;
 }
 
@@ -115,9 +106,9 @@ static cx_status parse_valued(const char *arg, const char *v, view_desc *o, cx_d
     if (!strcmp(arg, "--wavelengths")) return parse_count(v, arg, 1, VIEW_MAX_WAVELENGTHS, &o->wavelengths, d);
     if (!strcmp(arg, "--depth")) return parse_count(v, arg, 1, 64, &o->depth, d);
     if (!strcmp(arg, "--integrate")) return parse_mode(v, o, d);
-    if (!strcmp(arg, "--direct")) return parse_on_off(v, arg, &o->direct_off, d);
-    if (!strcmp(arg, "--gem")) return parse_on_off(v, arg, &o->gem_off, d);
-    if (!strcmp(arg, "--overlay")) return parse_on_off(v, arg, &o->overlay_off, d);
+    if (!strcmp(arg, "--direct")) return cli_parse_off(v, arg, &o->direct_off, d);
+    if (!strcmp(arg, "--gem")) return cli_parse_off(v, arg, &o->gem_off, d);
+    if (!strcmp(arg, "--overlay")) return cli_parse_off(v, arg, &o->overlay_off, d);
     if (!strcmp(arg, "--frames")) return parse_count(v, arg, 1, 1000000, &o->frames, d);
     if (!strcmp(arg, "--screenshot")) { o->screenshot = v; return CX_OK; }
     if (!strcmp(arg, "--script")) { o->script = v; return CX_OK; }
