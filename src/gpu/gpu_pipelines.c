@@ -60,25 +60,12 @@ static cx_status create_set(const vk_context *ctx, gpu_pipelines *p, cx_diag *d)
                     "vkAllocateDescriptorSets", d);
 }
 
-static cx_status create_module(const vk_context *ctx, const uint32_t *code, size_t size_bytes,
-                               const char *name, VkShaderModule *module, cx_diag *d)
-{
-    VkShaderModuleCreateInfo info = {.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
-                                     .codeSize = size_bytes,
-                                     .pCode = code};
-    if (vk_check(vkCreateShaderModule(ctx->device, &info, NULL, module), "vkCreateShaderModule",
-                 d) != CX_OK)
-        return d->status;
-    vk_set_name(ctx, VK_OBJECT_TYPE_SHADER_MODULE, (uint64_t)*module, name);
-    return CX_OK;
-}
-
 static cx_status create_compute(const vk_context *ctx, gpu_pipelines *p, const uint32_t *code,
                                 size_t size_bytes, const char *name, VkPipeline *pipeline,
                                 cx_diag *d)
 {
     VkShaderModule module = VK_NULL_HANDLE;
-    if (create_module(ctx, code, size_bytes, name, &module, d) != CX_OK)
+    if (vk_shader_module_create(ctx, (vk_shader_code){code, size_bytes}, name, &module, d) != CX_OK)
         return d->status;
     VkComputePipelineCreateInfo info = {
         .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
@@ -158,42 +145,25 @@ static VkPipeline build_graphics(const vk_context *ctx, const gpu_pipelines *p,
     return pipeline;
 }
 
-typedef struct shader_code {
-    const uint32_t *code;
-    size_t size_bytes;
-} shader_code;
 
-static cx_status create_graphics(const vk_context *ctx, gpu_pipelines *p, shader_code vert,
-                                 shader_code frag, const char *name, VkPipeline *pipeline,
+static cx_status create_graphics(const vk_context *ctx, gpu_pipelines *p, vk_shader_code vert,
+                                 vk_shader_code frag, const char *name, VkPipeline *pipeline,
                                  cx_diag *d)
 {
-    VkShaderModule modules[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
-    cx_status s = create_module(ctx, vert.code, vert.size_bytes, name, &modules[0], d);
-    if (s == CX_OK)
-        s = create_module(ctx, frag.code, frag.size_bytes, name, &modules[1], d);
-    if (s == CX_OK) {
-        VkPipelineShaderStageCreateInfo stages[2] = {
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-             .stage = VK_SHADER_STAGE_VERTEX_BIT,
-             .module = modules[0],
-             .pName = "main"},
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-             .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
-             .module = modules[1],
-             .pName = "main"}};
-        VkResult r;
-        *pipeline = build_graphics(ctx, p, stages, &r);
-        s = vk_check(r, "vkCreateGraphicsPipelines", d);
-    }
-    for (int k = 0; k < 2; k++)
-        if (modules[k])
-            vkDestroyShaderModule(ctx->device, modules[k], NULL);
+    VkShaderModule modules[2];
+    VkPipelineShaderStageCreateInfo stages[2];
+    if (vk_graphics_stages_create(ctx, vert, frag, name, modules, stages, d) != CX_OK)
+        return d->status;
+    VkResult r;
+    *pipeline = build_graphics(ctx, p, stages, &r);
+    cx_status s = vk_check(r, "vkCreateGraphicsPipelines", d);
+    vk_shader_modules_destroy(ctx, modules, 2);
     if (s == CX_OK)
         vk_set_name(ctx, VK_OBJECT_TYPE_PIPELINE, (uint64_t)*pipeline, name);
     return s;
 }
 
-#define CODE(array) ((shader_code){array, sizeof array})
+#define CODE(array) VK_SHADER_CODE(array)
 
 VkSampleCountFlagBits gpu_target_samples(const vk_context *ctx)
 {

@@ -119,6 +119,48 @@ static bool validation_wanted(const vk_context_desc *desc)
     return desc->validation || (env && strcmp(env, "1") == 0);
 }
 
+cx_status vk_shader_module_create(const vk_context *ctx, vk_shader_code code, const char *name,
+                                  VkShaderModule *module, cx_diag *d)
+{
+    VkShaderModuleCreateInfo info = {.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
+                                     .codeSize = code.size_bytes,
+                                     .pCode = code.code};
+    if (vk_check(vkCreateShaderModule(ctx->device, &info, NULL, module), "vkCreateShaderModule",
+                 d) != CX_OK)
+        return d->status;
+    vk_set_name(ctx, VK_OBJECT_TYPE_SHADER_MODULE, (uint64_t)*module, name);
+    return CX_OK;
+}
+
+cx_status vk_graphics_stages_create(const vk_context *ctx, vk_shader_code vert,
+                                    vk_shader_code frag, const char *name,
+                                    VkShaderModule modules[2],
+                                    VkPipelineShaderStageCreateInfo stages[2], cx_diag *d)
+{
+    modules[0] = modules[1] = VK_NULL_HANDLE;
+    if (vk_shader_module_create(ctx, vert, name, &modules[0], d) != CX_OK ||
+        vk_shader_module_create(ctx, frag, name, &modules[1], d) != CX_OK) {
+        vk_shader_modules_destroy(ctx, modules, 2);
+        return d->status;
+    }
+    for (int k = 0; k < 2; k++)
+        stages[k] = (VkPipelineShaderStageCreateInfo){
+            .sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+            .stage = k == 0 ? VK_SHADER_STAGE_VERTEX_BIT : VK_SHADER_STAGE_FRAGMENT_BIT,
+            .module = modules[k],
+            .pName = "main"};
+    return CX_OK;
+}
+
+void vk_shader_modules_destroy(const vk_context *ctx, VkShaderModule *modules, int count)
+{
+    for (int k = 0; k < count; k++)
+        if (modules[k]) {
+            vkDestroyShaderModule(ctx->device, modules[k], NULL);
+            modules[k] = VK_NULL_HANDLE;
+        }
+}
+
 cx_status vk_memory_allocate(const vk_context *ctx, const VkMemoryAllocateInfo *info,
                              VkDeviceMemory *memory, cx_diag *d)
 {

@@ -20,6 +20,7 @@
 #define CAUSTICS_VK_CONTEXT_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <vulkan/vulkan.h>
 
@@ -65,6 +66,24 @@ const char *vk_result_name(VkResult r);
 cx_status vk_check(VkResult r, const char *call, cx_diag *d);
 /* Gives an object a name in validation messages and debuggers (no-op without debug utils). */
 void vk_set_name(const vk_context *ctx, VkObjectType type, uint64_t handle, const char *name);
+
+/* SPIR-V embedded in the program; VK_SHADER_CODE(array) of a uint32_t array. */
+typedef struct vk_shader_code {
+    const uint32_t *code;
+    size_t size_bytes;
+} vk_shader_code;
+#define VK_SHADER_CODE(array) ((vk_shader_code){array, sizeof array})
+
+cx_status vk_shader_module_create(const vk_context *ctx, vk_shader_code code, const char *name,
+                                  VkShaderModule *module, cx_diag *d);
+/* The vertex and fragment modules of a graphics pipeline and their stage infos (entry point
+ * main). The modules are the caller's to destroy (vk_shader_modules_destroy) once the pipeline
+ * exists; on failure nothing is left. */
+cx_status vk_graphics_stages_create(const vk_context *ctx, vk_shader_code vert,
+                                    vk_shader_code frag, const char *name,
+                                    VkShaderModule modules[2],
+                                    VkPipelineShaderStageCreateInfo stages[2], cx_diag *d);
+void vk_shader_modules_destroy(const vk_context *ctx, VkShaderModule *modules, int count);
 
 /* A buffer with its own memory. Host-visible buffers are coherent and stay mapped. */
 typedef struct vk_buffer_desc {

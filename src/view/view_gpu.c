@@ -16,17 +16,13 @@
 
 #define QUERY_COUNT 2
 
-typedef struct shader_code {
-    const uint32_t *code;
-    size_t size_bytes;
-} shader_code;
 
-#define CODE(array) ((shader_code){array, sizeof array})
+#define CODE(array) VK_SHADER_CODE(array)
 
 typedef enum vertex_kind { VERTICES_NONE, VERTICES_MESH, VERTICES_TEXT } vertex_kind;
 
 typedef struct pipeline_desc {
-    shader_code vert, frag;
+    vk_shader_code vert, frag;
     VkPrimitiveTopology topology;
     VkCullModeFlags cull;
     bool depth_write, blend;
@@ -204,40 +200,17 @@ static VkPipeline build_pipeline(const vk_context *ctx, const view_gpu *g, VkFor
     return pipeline;
 }
 
-static cx_status create_module(const vk_context *ctx, shader_code code, VkShaderModule *module,
-                               cx_diag *d)
-{
-    VkShaderModuleCreateInfo info = {.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
-                                     .codeSize = code.size_bytes,
-                                     .pCode = code.code};
-    return vk_check(vkCreateShaderModule(ctx->device, &info, NULL, module),
-                    "vkCreateShaderModule", d);
-}
-
 static cx_status create_pipeline(const vk_context *ctx, const view_gpu *g, VkFormat depth,
                                  const pipeline_desc *p, VkPipeline *out, cx_diag *d)
 {
-    VkShaderModule modules[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
-    cx_status s = create_module(ctx, p->vert, &modules[0], d);
-    if (s == CX_OK)
-        s = create_module(ctx, p->frag, &modules[1], d);
-    if (s == CX_OK) {
-        VkPipelineShaderStageCreateInfo stages[2] = {
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-             .stage = VK_SHADER_STAGE_VERTEX_BIT,
-             .module = modules[0],
-             .pName = "main"},
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-             .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
-             .module = modules[1],
-             .pName = "main"}};
-        VkResult r;
-        *out = build_pipeline(ctx, g, depth, p, stages, &r);
-        s = vk_check(r, "vkCreateGraphicsPipelines", d);
-    }
-    for (int k = 0; k < 2; k++)
-        if (modules[k])
-            vkDestroyShaderModule(ctx->device, modules[k], NULL);
+    VkShaderModule modules[2];
+    VkPipelineShaderStageCreateInfo stages[2];
+    if (vk_graphics_stages_create(ctx, p->vert, p->frag, p->name, modules, stages, d) != CX_OK)
+        return d->status;
+    VkResult r;
+    *out = build_pipeline(ctx, g, depth, p, stages, &r);
+    cx_status s = vk_check(r, "vkCreateGraphicsPipelines", d);
+    vk_shader_modules_destroy(ctx, modules, 2);
     if (s == CX_OK)
         vk_set_name(ctx, VK_OBJECT_TYPE_PIPELINE, (uint64_t)*out, p->name);
     return s;
