@@ -189,7 +189,7 @@ cx_status gpu_renderer_create(const vk_context *ctx, const gpu_renderer_desc *de
         gpu_renderer_destroy(r);
         return diag_fail(d, CX_RUNTIME, "out of memory");
     }
-    r->samples = (int)gpu_target_samples(ctx);
+    r->samples = desc->single_sample ? 1 : (int)gpu_target_samples(ctx);
     if (gpu_pipelines_create(ctx, (VkSampleCountFlagBits)r->samples, r->pipelines, d) != CX_OK ||
         create_targets(r, d) != CX_OK) {
         gpu_renderer_destroy(r);

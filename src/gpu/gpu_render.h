@@ -48,6 +48,7 @@ typedef enum gpu_integrate {
 
 typedef struct gpu_renderer_desc {
     int width, height; /* 0 → GPU_DEFAULT_WIDTH × GPU_DEFAULT_HEIGHT */
+    bool single_sample; /* one sample per pixel (a fast preview) instead of the device's four */
 } gpu_renderer_desc;
 
 typedef struct gpu_frame_desc {

@@ -55,8 +55,11 @@ static cx_status open_vulkan(view_app *app, cx_diag *d)
                           .surface_user = app->window};
     int size = app->desc.plane_size ? app->desc.plane_size : VIEW_DEFAULT_PLANE_SIZE;
     gpu_renderer_desc rd = {.width = size, .height = size};
+    gpu_renderer_desc pd = {.width = size > 1 ? size / 2 : 1, .height = size > 1 ? size / 2 : 1,
+                            .single_sample = true};
     if (vk_context_create(&vk, &app->ctx, d) != CX_OK ||
-        gpu_renderer_create(&app->ctx, &rd, &app->plane, d) != CX_OK)
+        gpu_renderer_create(&app->ctx, &rd, &app->plane, d) != CX_OK ||
+        gpu_renderer_create(&app->ctx, &pd, &app->preview, d) != CX_OK)
         return d->status;
     int fw, fh;
     glfwGetFramebufferSize(app->window, &fw, &fh);
@@ -67,6 +70,7 @@ static cx_status open_vulkan(view_app *app, cx_diag *d)
     if (view_gpu_create(&app->ctx, app->sc.format, app->sc.depth_format, &app->g, d) != CX_OK)
         return d->status;
     view_gpu_bind_plane(&app->ctx, &app->g, gpu_renderer_plane_view(&app->plane));
+    app->bound = &app->plane;
     return CX_OK;
 }
 
@@ -152,8 +156,19 @@ static cx_status update_caustic(view_app *app, view_timing *t, cx_diag *d)
         return d->status;
     if (!app->need_plane)
         return CX_OK;
+    /* While the light or the gem moves, a half-size single-sample preview keeps the frame rate;
+     * the full image follows once motion has stopped for VIEW_REFINE_S. Scripted runs other
+     * than the benchmark always render in full, so screenshots are comparable. */
+    bool preview = t->retraced && (!app->scripted || app->desc.bench);
+    gpu_renderer *target = preview ? &app->preview : &app->plane;
+    if (app->bound != target) { /* the view has finished sampling: waited for above */
+        view_gpu_bind_plane(&app->ctx, &app->g, gpu_renderer_plane_view(target));
+        app->bound = target;
+    }
+    app->refine_pending = preview;
+    app->preview_s = now_ms() * 1e-3;
     double t0 = now_ms();
-    if (gpu_render_plane(&app->plane, &f, &app->plane_stats, d) != CX_OK)
+    if (gpu_render_plane(target, &f, &app->plane_stats, d) != CX_OK)
         return d->status;
     t->plane_ms = now_ms() - t0;
     t->plane_gpu_ms = app->plane_stats.gpu_ms;
@@ -274,8 +289,11 @@ static void wait_or_poll(view_app *app)
     bool busy = app->need_trace || app->need_plane || app->need_mesh || app->need_draw ||
                 app->want_screenshot;
     busy = busy && fw > 0 && fh > 0; /* minimised: nothing can be drawn until it is restored */
+    double refine_in = app->preview_s + VIEW_REFINE_S - now_ms() * 1e-3;
     if (app->scripted || busy)
         glfwPollEvents();
+    else if (app->refine_pending)
+        glfwWaitEventsTimeout(refine_in > 0.0 ? refine_in : 0.0);
     else
         glfwWaitEvents(); /* nothing to do until something happens */
 }
@@ -304,6 +322,11 @@ static cx_status frame(view_app *app, cx_diag *d)
     double t0 = now_ms();
     wait_or_poll(app);
     apply_script(app);
+    if (app->refine_pending && !app->need_trace &&
+        now_ms() * 1e-3 >= app->preview_s + VIEW_REFINE_S) {
+        app->need_plane = true; /* motion has stopped: the full image replaces the preview */
+        app->refine_pending = false;
+    }
     if (app->desc.frames > 0 && app->frame == app->desc.frames - 1 && app->desc.screenshot) {
         snprintf(app->screenshot_path, sizeof app->screenshot_path, "%s", app->desc.screenshot);
         app->want_screenshot = true;
@@ -343,6 +366,7 @@ static void close_all(view_app *app)
     view_gpu_destroy(&app->ctx, &app->g);
     if (app->has_swapchain)
         vk_swapchain_destroy(&app->ctx, &app->sc);
+    gpu_renderer_destroy(&app->preview);
     gpu_renderer_destroy(&app->plane);
     vk_context_destroy(&app->ctx);
     if (app->window)

@@ -179,11 +179,18 @@ typedef struct view_timing {
 
 struct GLFWwindow;
 
+/* Seconds without motion after which a preview is replaced by the full caustic image. */
+#define VIEW_REFINE_S 0.15
+
 typedef struct view_app {
     view_desc desc;
     struct GLFWwindow *window;
     vk_context ctx;
     gpu_renderer plane;
+    gpu_renderer preview;       /* half size, one sample: drawn while the light or gem moves */
+    const gpu_renderer *bound;  /* the renderer whose image the view samples */
+    bool refine_pending;        /* a preview is shown: redo it in full once motion stops */
+    double preview_s;           /* when the last preview was made */
     vk_swapchain sc;
     bool has_swapchain;
     view_gpu g;
