@@ -10,9 +10,8 @@ plane; N = 1 and N = 1000; depth 64 with no flux cut-off; each mode on the stron
 
 n = 1 with the direct light on: the caustic is the light that went straight through, so the
 plane is lit uniformly, shadow included: every pixel's luminance equals the direct irradiance
-(to 1e-3, float accumulation) except pixels the shadow's edge crosses (the direct light's
-shadow and the caustic's polygons are resolved differently inside a pixel there): at most 5 %
-of the pixels, and a mean deviation under 1e-2.
+to 1e-4 (float accumulation), its shadow's edge too, since the shadow and the caustic's flat
+polygons are both deposited by exact pixel coverage.
 
 The same cube at 1e-4 m and 1e4 m scale, 1e6 m from the origin (tests/fuzz/seeds): rendered over
 the scaled extent, the images equal the 1 cm cube's pixel by pixel (irradiance does not depend
@@ -113,9 +112,9 @@ if s:
     off = sorted(abs(v - e) / e for v in y)
     edge = sum(1 for v in off if v > 1e-3)
     mean = sum(off) / len(off)
-    check(off[len(off) // 2] <= 1e-4 and edge <= 0.05 * len(y) and mean <= 1e-2,
-          f"ior 1 with direct light: median deviation {off[len(off) // 2]:.3g}, {edge} pixels "
-          "off by more than 1e-3")
+    check(off[-1] <= 1e-4,
+          f"ior 1 with direct light: worst deviation {off[-1]:.3g}, {edge} pixels off by more "
+          "than 1e-3")
     print(f"ior 1, direct on: median |Y - E|/E {off[len(off) // 2]:.2g}, mean {mean:.2g}, {edge} "
           f"of {len(y)} pixels (the shadow's edge) off by > 1e-3, worst {off[-1]:.3g}")
 
