@@ -27,6 +27,9 @@ layout(std430, set = 0, binding = GPU_BINDING_SHADOW) readonly buffer Shadow { v
 layout(std430, set = 0, binding = GPU_BINDING_DRAWS_PIXEL) BINDINGS_ACCESS buffer DrawsPixel {
     uvec4 draws_pixel[];
 };
+layout(std430, set = 0, binding = GPU_BINDING_COUNTERS) BINDINGS_ACCESS buffer Counters {
+    uint counters[];
+};
 
 layout(push_constant) uniform Push { gpu_push pc; };
 

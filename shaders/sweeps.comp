@@ -309,6 +309,8 @@ void main()
     uint fan = draws[r].x;
     rec.hull_count = rec.kind != GPU_SWEEP_POLY && fan > 0u ? fan / 3u + 2u : 0u;
     sweeps[r] = rec;
+    if (rec.kind == GPU_SWEEP_HULL && rec.spread != vec2(0.0))
+        atomicAdd(counters[GPU_COUNTER_FOCUS], 1u);
     // Records deposited by exact pixel coverage have the same value at every sample of a pixel:
     // they go to the list drawn by the per-pixel pipeline; every other record is shaded per
     // sample. Each record's slot in the other list draws no instance.

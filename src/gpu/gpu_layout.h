@@ -24,7 +24,13 @@
 #define GPU_BINDING_DRAWS 6       /* VkDrawIndirectCommand[] as uvec4 */
 #define GPU_BINDING_SHADOW 7      /* vec2[]: the casters' shadow, a convex polygon (input) */
 #define GPU_BINDING_DRAWS_PIXEL 8 /* VkDrawIndirectCommand[]: the records shaded once per pixel */
-#define GPU_BINDING_COUNT 9
+#define GPU_BINDING_COUNTERS 9    /* uint[GPU_COUNTER_COUNT]: what the compute pass counts */
+#define GPU_BINDING_COUNT 10
+
+/* Counters: records with a focus side (zero area: its flux spread over the hull or splatted
+ * into one pixel, DESIGN §7). */
+#define GPU_COUNTER_FOCUS 0
+#define GPU_COUNTER_COUNT 4
 
 #define GPU_WORKGROUP_SIZE 64
 

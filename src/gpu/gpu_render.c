@@ -29,7 +29,7 @@ typedef struct gpu_targets {
 
 static const char *const buffer_names[GPU_BINDING_COUNT] = {
     "vertices", "beams", "batches", "plane vertices", "sweeps", "hulls", "draws", "shadow",
-    "draws per pixel"};
+    "draws per pixel", "counters"};
 
 static double now_ms(void)
 {
@@ -43,7 +43,8 @@ static double now_ms(void)
 static bool uploaded(int binding)
 {
     return binding == GPU_BINDING_VERTICES || binding == GPU_BINDING_BEAMS ||
-           binding == GPU_BINDING_BATCHES || binding == GPU_BINDING_SHADOW;
+           binding == GPU_BINDING_BATCHES || binding == GPU_BINDING_SHADOW ||
+           binding == GPU_BINDING_COUNTERS;
 }
 
 /* Grows buffer `binding` to hold size_bytes (never shrinks; the GPU is idle between frames). */
@@ -251,6 +252,7 @@ static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_p
         [GPU_BINDING_DRAWS] = (VkDeviceSize)plan->sweep_count * sizeof(VkDrawIndirectCommand),
         [GPU_BINDING_SHADOW] = (VkDeviceSize)plan->shadow_count * 2 * sizeof(float),
         [GPU_BINDING_DRAWS_PIXEL] = (VkDeviceSize)plan->sweep_count * sizeof(VkDrawIndirectCommand),
+        [GPU_BINDING_COUNTERS] = GPU_COUNTER_COUNT * sizeof(uint32_t),
     };
     for (int k = 0; k < GPU_BINDING_COUNT; k++)
         if (ensure_buffer(r, k, sizes[k], d) != CX_OK)
@@ -266,6 +268,7 @@ static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_p
     gpu_plan_fill(desc, plan, t->buffers[GPU_BINDING_VERTICES].mapped,
                   t->buffers[GPU_BINDING_BEAMS].mapped, t->buffers[GPU_BINDING_BATCHES].mapped,
                   t->buffers[GPU_BINDING_SHADOW].mapped);
+    memset(t->buffers[GPU_BINDING_COUNTERS].mapped, 0, GPU_COUNTER_COUNT * sizeof(uint32_t));
     return CX_OK;
 }
 
@@ -531,6 +534,9 @@ static cx_status render(gpu_renderer *r, const gpu_frame_desc *desc, gpu_image *
     double t2 = now_ms();
     if (s == CX_OK)
         s = read_timestamps(r, &st, t2 - t1, d);
+    if (s == CX_OK) /* coherent memory, and the fence has been waited for */
+        st.focus_records = ((const uint32_t *)r->targets->buffers[GPU_BINDING_COUNTERS].mapped)
+            [GPU_COUNTER_FOCUS];
     if (s == CX_OK && !keep)
         s = read_image(r, out, &st, d);
     st.readback_ms += now_ms() - t2;

@@ -73,6 +73,7 @@ typedef struct gpu_frame_stats {
     long draws;               /* draw records (sweeps and flat polygons) */
     long gpu_batches;         /* runs of samples reaching the plane */
     long nonfinite_pixels;    /* NaN or Inf found on read-back (set to 0 in the image) */
+    long focus_records;       /* draws with a zero-area side, its flux spread flat (DESIGN §7) */
     double upload_ms, compute_ms, raster_ms, gpu_ms, readback_ms;
     double direct_rgb[3];     /* the direct light's linear RGB outside the shadow (0 when off) */
 } gpu_frame_stats;

@@ -368,6 +368,38 @@ static void test_sizes(const vk_context *ctx)
           CX_INPUT);
 }
 
+/* A focus: the middle sample's polygon collapses to a point (zero area, non-zero flux). The
+ * analytic sweeps need no fallback (their weights integrate |A(t)| over t, which stays
+ * positive); discrete mode has a flat polygon of no area, whose flux goes into one pixel and is
+ * counted. Energy closes either way; without the focus nothing is counted. */
+static void test_focus(gpu_renderer *r, const optics_samples *samples)
+{
+    for (int focus = 0; focus < 2; focus++)
+        for (int m = 0; m < 2; m++) {
+            static synth s;
+            synth_init(&s);
+            vec3 poly[12], down = {0, -1, 0}, dirs[3] = {down, down, down};
+            ngon(&poly[0], 4, -0.4, 0.0, 0.5, 1.0, 0.3);
+            ngon(&poly[4], 4, 0.0, 0.1, focus ? 0.0 : 0.4, 1.0, 0.3);
+            ngon(&poly[8], 4, 0.4, 0.2, 0.5, 1.0, 0.3);
+            add_batch(&s, 0, 3, 4, poly, dirs, (double[]){1.0, 2.0, 1.0}, NULL);
+            scene sc = make_scene();
+            gpu_frame_desc f = {.scene = &sc, .trace = &s.tr, .samples = samples,
+                                .integrate = m ? GPU_INTEGRATE_DISCRETE : GPU_INTEGRATE_ANALYTIC,
+                                .direct_off = true, .has_extent = true,
+                                .extent = {-2.0, -2.0, 2.0, 2.0}};
+            gpu_image img = {0};
+            gpu_frame_stats st;
+            render(r, &f, &img, &st);
+            printf("focus %d, %s: %ld focus records, image_flux %.6f of %.6f\n", focus,
+                   m ? "discrete" : "analytic", st.focus_records, st.image_flux, s.plane_flux);
+            CHECK(st.focus_records == (focus && m ? 1 : 0));
+            CHECK_REL(st.image_flux, s.plane_flux, 0.005);
+            check_image(&img, &st);
+            gpu_image_free(&img);
+        }
+}
+
 int main(void)
 {
     vk_context ctx;
@@ -386,6 +418,7 @@ int main(void)
         test_energy(&r, &o.s);
         test_energy(&r, &d65);
         test_still(&r, &o);
+        test_focus(&r, &o.s);
         test_twin(&r, &o);
         test_white(&r);
         test_direct(&ctx, &d65);
