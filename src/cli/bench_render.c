@@ -80,10 +80,6 @@ static cx_status parse_args(int argc, char **argv, bench_opts *o, cx_diag *d)
             continue;
         const char *arg = argv[i], *v = NULL;
         long k = 0;
-        if (arg[0] != '-') {
-            o->scene.scene_path = arg;
-            continue;
-        }
         int *slot = !strcmp(arg, "--frames")   ? &o->frames
                     : !strcmp(arg, "--width")  ? &o->width
                     : !strcmp(arg, "--height") ? &o->height

@@ -96,8 +96,6 @@ int cli_bench_trace(int argc, char **argv)
             if (cli_option_value(argc, argv, &i, &v, &d) ||
                 cli_parse_int(v, 1, 1000, "--runs", &runs, &d))
                 goto fail;
-        } else if (argv[i][0] != '-' && !o.scene_path) {
-            o.scene_path = argv[i];
         } else {
             diag_fail(&d, CX_INPUT, "bench trace: unexpected argument '%s'", argv[i]);
             goto fail;

@@ -46,8 +46,9 @@ typedef struct cli_scene_opts {
     double dispersion;            /* --dispersion */
 } cli_scene_opts;
 
-/* If argv[*i] is one of the shared scene options, consumes it (and its value), advances *i
- * past it and returns 1; returns 0 when it is not one; -1 with d filled on a bad value. */
+/* If argv[*i] is the scene file (any argument not starting with '-') or one of the shared
+ * scene options, consumes it (and its value), advances *i past it and returns 1; returns 0
+ * when it is neither; -1 with d filled on a bad value or a second scene. */
 int cli_scene_option(cli_scene_opts *o, int argc, char **argv, int *i, cx_diag *d);
 /* Help text lines for the shared scene options. */
 const char *cli_scene_options_help(void);

@@ -148,6 +148,14 @@ int cli_scene_option(cli_scene_opts *o, int argc, char **argv, int *i, cx_diag *
 {
     const char *arg = argv[*i];
     const char *v = NULL;
+    if (arg[0] != '-' || arg[1] == '\0') { /* the scene file; "-" too, which fails to load */
+        if (o->scene_path) {
+            diag_fail(d, CX_INPUT, "more than one scene ('%s' and '%s')", o->scene_path, arg);
+            return -1;
+        }
+        o->scene_path = arg;
+        return 1;
+    }
     if (strcmp(arg, "--light-dir") == 0) {
         double p[3];
         if (cli_option_value(argc, argv, i, &v, d) || cli_parse_doubles(v, 3, arg, p, d))

@@ -157,12 +157,10 @@ int cli_info(int argc, char **argv)
             return 0;
         } else if (strcmp(argv[i], "--json") == 0) {
             json = true;
-        } else if (argv[i][0] == '-' || o.scene_path) {
+        } else {
             fprintf(stderr, "caustics: info: unknown argument '%s' (see caustics info --help)\n",
                     argv[i]);
             return 2;
-        } else {
-            o.scene_path = argv[i];
         }
     }
     scene s;

@@ -140,12 +140,6 @@ static cx_status parse_args(mc_cli *c, int argc, char **argv, cx_diag *d)
             return d->status;
         if (r > 0)
             continue;
-        if (a[0] != '-') {
-            if (c->scene.scene_path)
-                return diag_fail(d, CX_INPUT, "mc: more than one scene given ('%s')", a);
-            c->scene.scene_path = a;
-            continue;
-        }
         const char *v;
         if (cli_option_value(argc, argv, &i, &v, d) != CX_OK ||
             parse_word(c, a, v, d) != CX_OK)

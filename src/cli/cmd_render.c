@@ -144,13 +144,6 @@ static cx_status parse_args(int argc, char **argv, render_opts *o, cx_diag *d)
         if (r > 0)
             continue;
         const char *arg = argv[i], *v = NULL;
-        if (arg[0] != '-' || arg[1] == '\0') {
-            if (o->scene.scene_path)
-                return diag_fail(d, CX_INPUT, "render: more than one scene ('%s', '%s')",
-                                 o->scene.scene_path, arg);
-            o->scene.scene_path = arg;
-            continue;
-        }
         if (!is_valued_option(arg))
             return diag_fail(d, CX_INPUT, "render: unknown option '%s' (try --help)", arg);
         if (cli_option_value(argc, argv, &i, &v, d) != CX_OK ||

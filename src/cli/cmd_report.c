@@ -237,13 +237,6 @@ static cx_status parse_args(int argc, char **argv, report_opts *o, cx_diag *d)
         if (r > 0)
             continue;
         const char *a = argv[i], *v = NULL;
-        if (a[0] != '-') {
-            if (o->scene.scene_path)
-                return diag_fail(d, CX_INPUT, "report: more than one scene ('%s', '%s')",
-                                 o->scene.scene_path, a);
-            o->scene.scene_path = a;
-            continue;
-        }
         if (cli_option_value(argc, argv, &i, &v, d) != CX_OK)
             return d->status;
         cx_status s;

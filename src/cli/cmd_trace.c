@@ -52,15 +52,6 @@ static int parse_args(trace_opts *o, int argc, char **argv, cx_diag *d)
             return -1;
         if (shared > 0)
             continue;
-        if (argv[i][0] != '-' || argv[i][1] == '\0') {
-            if (o->scene.scene_path) {
-                diag_fail(d, CX_INPUT, "trace: more than one scene ('%s' and '%s')",
-                          o->scene.scene_path, argv[i]);
-                return -1;
-            }
-            o->scene.scene_path = argv[i];
-            continue;
-        }
         if (parse_option(o, argc, argv, &i, d) != CX_OK)
             return -1;
     }

@@ -152,12 +152,7 @@ static cx_status parse_args(int argc, char **argv, view_opts *o, cx_diag *d)
         if (r > 0)
             continue;
         const char *arg = argv[i], *v = NULL;
-        if (arg[0] != '-' || arg[1] == '\0') {
-            if (o->scene.scene_path)
-                return diag_fail(d, CX_INPUT, "view: more than one scene ('%s', '%s')",
-                                 o->scene.scene_path, arg);
-            o->scene.scene_path = arg;
-        } else if (!is_valued(arg)) {
+        if (!is_valued(arg)) {
             if (parse_flag(arg, &o->view, d) != CX_OK)
                 return d->status;
         } else if (cli_option_value(argc, argv, &i, &v, d) != CX_OK ||
