@@ -7,29 +7,16 @@ exactly one line on stderr, within 5 s. --help and --version: exit 0 on stdout.
 usage: test_contract.py CAUSTICS TESTDATA_DIR
 """
 import os
-import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish, run as run_command  # noqa: E402
+
 caustics, data = sys.argv[1], sys.argv[2]
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what, file=sys.stderr)
 
 
 def run(*args, timeout=5):
-    try:
-        p = subprocess.run([caustics, *args], capture_output=True, text=True, timeout=timeout,
-                           errors="replace")
-        return p.returncode, p.stdout, p.stderr
-    except subprocess.TimeoutExpired:
-        return None, "", "timeout"
+    return run_command(caustics, *args, timeout=timeout)
 
 
 def expect_rejected(args, what):
@@ -72,5 +59,4 @@ for cmd in ("info", "trace", "render", "bench"):
     rc, out, _ = run(cmd, "--help")
     check(rc == 0 and "usage" in out, f"{cmd} --help")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

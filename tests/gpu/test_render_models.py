@@ -17,18 +17,11 @@ import os
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 caustics, models, out = sys.argv[1:4]
-passed = failed = 0
 TOLERANCE = {"slab": 0.005, "prism": 0.005, "brilliant": 0.005}
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what, file=sys.stderr)
 
 
 def render(*args):
@@ -79,5 +72,4 @@ for limit in ("10000", "1000000", "5000000"):
     check(p.returncode == 1 and len(lines) == 1 and "OUT_OF_DEVICE_MEMORY" in p.stderr,
           f"allocation limit {limit}: exit {p.returncode}, stderr {p.stderr!r}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

@@ -18,18 +18,11 @@ import struct
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 caustics, models, out = sys.argv[1:4]
 prism = os.path.join(models, "prism.gltf")
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what, file=sys.stderr)
 
 
 def render(name, *args):
@@ -101,5 +94,4 @@ print(f"rainbow columns {span[0]}..{span[1]}: gaps {discrete_gaps} px discrete, 
 check(discrete_gaps > 10, "discrete N = 3 shows no gap (the test would not see one)")
 check(analytic_gaps == 0, "analytic N = 3 leaves gaps in the rainbow")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

@@ -13,30 +13,17 @@ usage: test_cli_hostile.py CAUSTICS MODELS_DIR WORK_DIR
 import json
 import os
 import random
-import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish, run as run_command  # noqa: E402
 
 caustics, models, work = sys.argv[1:4]
 os.makedirs(work, exist_ok=True)
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what, file=sys.stderr)
 
 
 def run(*args, timeout=5):
-    try:
-        p = subprocess.run([caustics, *args], capture_output=True, text=True, timeout=timeout,
-                           errors="replace")
-        return p.returncode, p.stdout, p.stderr
-    except subprocess.TimeoutExpired:
-        return None, "", "timeout"
+    return run_command(caustics, *args, timeout=timeout)
 
 
 def lines(err):
@@ -105,5 +92,4 @@ for name in sorted(os.listdir(models)):
         check(rc != 2 or len(lines(err)) == 1, f"{path}: {len(lines(err))} lines: {err[:300]}")
         os.remove(path)
 print(f"{len(cases)} bad values, {count} hostile files")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

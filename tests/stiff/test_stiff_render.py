@@ -26,19 +26,12 @@ import struct
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 caustics, models, seeds, out = sys.argv[1:5]
 os.makedirs(out, exist_ok=True)
-passed = failed = 0
 cube = os.path.join(models, "cube.gltf")
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what, file=sys.stderr)
 
 
 def render(name, scene, *args):
@@ -136,5 +129,4 @@ if ref:
         print(f"{seed:22s} relative L2 against the 1 cm cube {num / den:.2g}, plane flux / "
               f"scale^2 - ref {s['plane_flux'] / (k * k) / ref['plane_flux'] - 1:+.2g}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

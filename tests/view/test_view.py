@@ -11,18 +11,11 @@ import subprocess
 import sys
 import zlib
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 exe, models, data, work = (os.path.abspath(a) for a in sys.argv[1:5])
 brilliant = os.path.join(models, "brilliant.gltf")
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
 
 
 def run(args, timeout=300):
@@ -224,5 +217,4 @@ t, fr = timings("drop.json")
 check(not fr[2]["retraced"], "a bad drop re-traced")
 check(fr[4]["retraced"] and t["scene"].endswith("prism.gltf"), "the good drop loaded")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
