@@ -150,10 +150,12 @@ static cx_status parse_args(mc_cli *c, int argc, char **argv, cx_diag *d)
 
 /* ---- output ---------------------------------------------------------------------------- */
 
-static void write_stats_json(FILE *f, const mc_cli *c, const mc_image *img, double total_ms)
+static cx_status write_stats_json(const char *path, const mc_cli *c, const mc_image *img,
+                                  double total_ms, cx_diag *d)
 {
     json_writer w;
-    json_init(&w, f);
+    if (json_file_begin(&w, path, d) != CX_OK)
+        return d->status;
     json_object_begin(&w);
     json_kv_string(&w, "mode", "mc");
     json_kv_int(&w, "photons", img->photons);
@@ -179,7 +181,7 @@ static void write_stats_json(FILE *f, const mc_cli *c, const mc_image *img, doub
     json_kv_number(&w, "total_ms", total_ms);
     json_kv_number(&w, "photons_per_second", img->ms > 0 ? img->photons / (img->ms * 1e-3) : 0);
     json_object_end(&w);
-    json_finish(&w);
+    return json_file_end(&w, path, d);
 }
 
 static cx_status write_outputs(const mc_cli *c, const mc_image *img, double total_ms,
@@ -192,16 +194,7 @@ static cx_status write_outputs(const mc_cli *c, const mc_image *img, double tota
         (c->png && io_write_png(c->png, w, h, img->rgb, &tone, d) != CX_OK) ||
         (c->stderr_pfm && io_write_pfm(c->stderr_pfm, w, h, img->rgb_stderr, d) != CX_OK))
         return d->status;
-    if (c->stats) {
-        FILE *f = fopen(c->stats, "w");
-        if (!f)
-            return diag_fail(d, CX_RUNTIME, "%s: cannot open for writing", c->stats);
-        write_stats_json(f, c, img, total_ms);
-        bool ok = !ferror(f);
-        if (fclose(f) != 0 || !ok)
-            return diag_fail(d, CX_RUNTIME, "%s: write failed", c->stats);
-    }
-    return CX_OK;
+    return c->stats ? write_stats_json(c->stats, c, img, total_ms, d) : CX_OK;
 }
 
 /* ---- the command ----------------------------------------------------------------------- */

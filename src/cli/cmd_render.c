@@ -243,17 +243,13 @@ static void write_stats_fields(json_writer *w, const render_opts *o, const rende
 static cx_status write_stats(const char *path, const render_opts *o, const render_run *r,
                              cx_diag *d)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return diag_fail(d, CX_RUNTIME, "%s: cannot create the stats file", path);
     json_writer w;
-    json_init(&w, f);
+    if (json_file_begin(&w, path, d) != CX_OK)
+        return d->status;
     json_object_begin(&w);
     write_stats_fields(&w, o, r);
     json_object_end(&w);
-    bool ok = json_finish(&w);
-    ok = fclose(f) == 0 && ok;
-    return ok ? CX_OK : diag_fail(d, CX_RUNTIME, "%s: write failed", path);
+    return json_file_end(&w, path, d);
 }
 
 static cx_status write_outputs(const render_opts *o, render_run *r, cx_diag *d)

@@ -117,18 +117,14 @@ static void write_beam(json_writer *w, const trace_result *r, const optics_sampl
 static cx_status write_beams(const char *file, const trace_result *r, const optics_samples *sm,
                              cx_diag *d)
 {
-    FILE *f = fopen(file, "w");
-    if (!f)
-        return diag_fail(d, CX_RUNTIME, "%s: cannot open for writing", file);
     json_writer w;
-    json_init(&w, f);
+    if (json_file_begin(&w, file, d) != CX_OK)
+        return d->status;
     json_array_begin(&w);
     for (int i = 0; i < r->beam_count; i++)
         write_beam(&w, r, sm, &r->beams[i]);
     json_array_end(&w);
-    bool ok = json_finish(&w);
-    ok = fclose(f) == 0 && ok;
-    return ok ? CX_OK : diag_fail(d, CX_RUNTIME, "%s: write failed", file);
+    return json_file_end(&w, file, d);
 }
 
 static cx_status run_trace(const trace_opts *o, const scene *s, cx_diag *d)

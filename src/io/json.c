@@ -136,3 +136,20 @@ bool json_finish(json_writer *w)
     fputc('\n', w->out);
     return fflush(w->out) == 0 && !ferror(w->out);
 }
+
+cx_status json_file_begin(json_writer *w, const char *path, cx_diag *d)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return diag_fail(d, CX_RUNTIME, "%s: cannot open for writing", path);
+    json_init(w, f);
+    return CX_OK;
+}
+
+cx_status json_file_end(json_writer *w, const char *path, cx_diag *d)
+{
+    bool ok = json_finish(w);
+    ok = fclose(w->out) == 0 && ok;
+    w->out = NULL;
+    return ok ? CX_OK : diag_fail(d, CX_RUNTIME, "%s: write failed", path);
+}

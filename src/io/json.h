@@ -14,6 +14,8 @@
 #include <stdbool.h>
 #include <stdio.h>
 
+#include "common/diag.h"
+
 #define JSON_MAX_DEPTH 32
 
 typedef struct json_writer {
@@ -42,5 +44,9 @@ void json_kv_string(json_writer *w, const char *key, const char *s);
 void json_kv_bool(json_writer *w, const char *key, bool v);
 void json_kv_vec(json_writer *w, const char *key, const double *v, int n);
 bool json_finish(json_writer *w);
+/* A writer on a new file: json_file_begin opens `path`, json_file_end finishes and closes it;
+ * both fail with CX_RUNTIME and the file's name (end: when anything failed to be written). */
+cx_status json_file_begin(json_writer *w, const char *path, cx_diag *d);
+cx_status json_file_end(json_writer *w, const char *path, cx_diag *d);
 
 #endif

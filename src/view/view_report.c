@@ -99,11 +99,9 @@ static void write_frame(json_writer *w, const view_timing *t)
 
 cx_status view_write_timings(const view_app *app, const char *path, cx_diag *d)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return diag_fail(d, CX_RUNTIME, "%s: cannot create the timings file", path);
     json_writer w;
-    json_init(&w, f);
+    if (json_file_begin(&w, path, d) != CX_OK)
+        return d->status;
     json_object_begin(&w);
     json_kv_string(&w, "device", app->ctx.properties.deviceName);
     json_kv_string(&w, "scene", app->world.scene.path);
@@ -118,9 +116,7 @@ cx_status view_write_timings(const view_app *app, const char *path, cx_diag *d)
         write_frame(&w, &app->timings[k]);
     json_array_end(&w);
     json_object_end(&w);
-    bool ok = json_finish(&w);
-    ok = fclose(f) == 0 && ok;
-    return ok ? CX_OK : diag_fail(d, CX_RUNTIME, "%s: write failed", path);
+    return json_file_end(&w, path, d);
 }
 
 /* ---- benchmark ------------------------------------------------------------------------ */
