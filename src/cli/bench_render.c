@@ -101,12 +101,8 @@ static cx_status setup(const bench_opts *o, bench_state *b, cx_diag *d)
 {
     if (cli_load_scene(&o->scene, &b->scene, d) != CX_OK)
         return d->status;
-    int n = b->scene.caster_count;
-    b->iors = calloc(n > 0 ? (size_t)n : 1, sizeof *b->iors);
-    if (!b->iors)
-        return diag_fail(d, CX_RUNTIME, "out of memory");
-    for (int k = 0; k < n; k++)
-        b->iors[k] = cli_caster_ior(&o->scene, &b->scene.casters[k]);
+    if (cli_caster_iors(&o->scene, &b->scene, &b->iors, d) != CX_OK)
+        return d->status;
     b->dispersive = trace_needs_dispersion(&b->scene, b->iors);
     vk_context_desc vk = {.has_device_index = o->has_device, .device_index = o->device};
     if (vk_context_create(&vk, &b->ctx, d) != CX_OK)

@@ -51,12 +51,9 @@ static cx_status time_case(const scene *s, const optics_ior_model *iors, int cou
 
 static cx_status run_table(const cli_scene_opts *o, const scene *s, int runs, cx_diag *d)
 {
-    optics_ior_model *iors =
-        malloc(sizeof *iors * (size_t)(s->caster_count > 0 ? s->caster_count : 1));
-    if (!iors)
-        return diag_fail(d, CX_RUNTIME, "out of memory");
-    for (int c = 0; c < s->caster_count; c++)
-        iors[c] = cli_caster_ior(o, &s->casters[c]);
+    optics_ior_model *iors;
+    if (cli_caster_iors(o, s, &iors, d) != CX_OK)
+        return d->status;
     printf("scene: %s, %d runs per case, one core\n\n", s->path, runs);
     printf("| samples | traced | depth |    beams | batches | median ms |   beams/s |\n");
     printf("|--------:|-------:|------:|---------:|--------:|----------:|----------:|\n");

@@ -232,12 +232,9 @@ static cx_status choose_extent(mc_cli *c, cx_diag *d)
 static cx_status run_mc(mc_cli *c, scene *s, cx_diag *d)
 {
     double t0 = wall_ms();
-    int n = s->caster_count > 0 ? s->caster_count : 1;
-    optics_ior_model *ior = calloc((size_t)n, sizeof *ior);
-    if (!ior)
-        return diag_fail(d, CX_RUNTIME, "mc: out of memory");
-    for (int k = 0; k < s->caster_count; k++)
-        ior[k] = cli_caster_ior(&c->scene, &s->casters[k]);
+    optics_ior_model *ior;
+    if (cli_caster_iors(&c->scene, s, &ior, d) != CX_OK)
+        return d->status;
     c->desc.scene = s;
     c->desc.ior = ior;
     mc_image img = {0};
