@@ -15,7 +15,6 @@
 #include <assert.h>
 #include <math.h>
 
-static const double optics_pi = 3.14159265358979323846;
 
 /* Identical media: no interface at all. */
 static optics_fresnel fresnel_none(double cos_i)
@@ -25,13 +24,19 @@ static optics_fresnel fresnel_none(double cos_i)
 
 /* Total internal reflection, n = n2/n1 < 1, sin θ > n: |r_s| = |r_p| = 1 with
  *     tan(φ_s/2) = √(sin²θ − n²)/cos θ,   tan(φ_p/2) = √(sin²θ − n²)/(n² cos θ).
- * √(sin²θ − n²) = n √(η² sin²θ − 1) with η = 1/n; minus_cos2_t is η² sin²θ − 1 ≥ 0. */
+ * √(sin²θ − n²) = n √(η² sin²θ − 1) with η = 1/n; minus_cos2_t is η² sin²θ − 1 ≥ 0.
+ * So φ_s/2 = arg(cos θ + i q) and φ_p/2 = arg(n² cos θ + i q) with q = √(sin²θ − n²), and
+ * e^{iδ} = z² / |z|² for z = (cos θ + i q)(n² cos θ − i q): no atan2, cos or sin needed. */
 static optics_fresnel fresnel_tir(double cos_i, double n, double minus_cos2_t)
 {
-    double q = n * sqrt(minus_cos2_t);
-    double phi_s = 2.0 * atan2(q, cos_i);
-    double phi_p = 2.0 * atan2(q, n * n * cos_i);
-    return (optics_fresnel){.r_s = 1.0, .r_p = 1.0, .retardance = phi_s - phi_p, .tir = true};
+    double q = n * sqrt(minus_cos2_t), cp = n * n * cos_i;
+    double re = cos_i * cp + q * q, im = q * (cp - cos_i), norm = re * re + im * im;
+    optics_fresnel f = {.r_s = 1.0, .r_p = 1.0, .cos_ret = 1.0, .tir = true};
+    if (norm > 0.0) {
+        f.cos_ret = (re - im) * (re + im) / norm;
+        f.sin_ret = 2.0 * re * im / norm;
+    }
+    return f;
 }
 
 /* Makes r + t = 1 to rounding while keeping the smaller of the two (the one that 1 − x would
@@ -71,12 +76,18 @@ optics_fresnel optics_fresnel_dielectric(double cos_i, double n1, double n2)
     double amp_s = dn2 / (ds * ds);
     double amp_p = dn2 * (n1 * n1 - cos_i * cos_i * (n1 * n1 + n2 * n2)) / (n2 * n2 * dp * dp);
     double four = 4.0 * n1 * n2 * cos_i * cos_t;
-    optics_fresnel f = {.cos_t = cos_t};
+    optics_fresnel f = {.cos_t = cos_t, .cos_ret = 1.0};
     split_power(amp_s * amp_s, four / (ds * ds), &f.r_s, &f.t_s);
     split_power(amp_p * amp_p, four / (dp * dp), &f.r_p, &f.t_p);
     /* Real amplitudes: the s and p waves are in phase or in antiphase. */
-    f.retardance = (amp_s < 0.0) != (amp_p < 0.0) && amp_p != 0.0 ? optics_pi : 0.0;
+    if ((amp_s < 0.0) != (amp_p < 0.0) && amp_p != 0.0)
+        f.cos_ret = -1.0;
     return f;
+}
+
+double optics_fresnel_retardance(const optics_fresnel *f)
+{
+    return atan2(f->sin_ret, f->cos_ret);
 }
 
 double optics_fresnel_unpolarized(double cos_i, double n1, double n2)
@@ -86,10 +97,10 @@ double optics_fresnel_unpolarized(double cos_i, double n1, double n2)
 }
 
 /* Mueller matrix of the Jones matrix diag(a, b) with |a|² = ps, |b|² = pp and
- * arg a − arg b = delta, in the Stokes convention above. */
-static optics_mueller mueller_diagonal(double ps, double pp, double delta)
+ * arg a − arg b = δ (given as cos δ, sin δ), in the Stokes convention above. */
+static optics_mueller mueller_diagonal(double ps, double pp, double cos_d, double sin_d)
 {
-    double g = sqrt(ps * pp), c = g * cos(delta), s = g * sin(delta);
+    double g = sqrt(ps * pp), c = g * cos_d, s = g * sin_d;
     double sum = 0.5 * (ps + pp), diff = 0.5 * (ps - pp);
     return (optics_mueller){{
         {sum, diff, 0.0, 0.0},
@@ -101,14 +112,32 @@ static optics_mueller mueller_diagonal(double ps, double pp, double delta)
 
 optics_mueller optics_mueller_reflect(const optics_fresnel *f)
 {
-    return mueller_diagonal(f->r_s, f->r_p, f->retardance);
+    return mueller_diagonal(f->r_s, f->r_p, f->cos_ret, f->sin_ret);
 }
 
 /* Transmitted amplitudes t_s, t_p are real and positive: no retardance. The power factors
  * are T = 1 − R, the flux the beam carries (its cross-section change is geometric). */
 optics_mueller optics_mueller_transmit(const optics_fresnel *f)
 {
-    return mueller_diagonal(f->t_s, f->t_p, 0.0);
+    return mueller_diagonal(f->t_s, f->t_p, 1.0, 0.0);
+}
+
+/* The product with the block-diagonal matrix of mueller_diagonal, written out. */
+static optics_stokes diagonal_apply(double ps, double pp, double cos_d, double sin_d,
+                                    optics_stokes in)
+{
+    double g = sqrt(ps * pp), c = g * cos_d, s = g * sin_d;
+    double sum = 0.5 * (ps + pp), diff = 0.5 * (ps - pp);
+    const double *v = in.s;
+    return (optics_stokes){{sum * v[0] + diff * v[1], diff * v[0] + sum * v[1],
+                            c * v[2] + s * v[3], -s * v[2] + c * v[3]}};
+}
+
+void optics_fresnel_stokes(const optics_fresnel *f, optics_stokes in, optics_stokes *reflected,
+                           optics_stokes *transmitted)
+{
+    *reflected = diagonal_apply(f->r_s, f->r_p, f->cos_ret, f->sin_ret, in);
+    *transmitted = diagonal_apply(f->t_s, f->t_p, 1.0, 0.0, in);
 }
 
 optics_stokes optics_mueller_apply(const optics_mueller *m, optics_stokes s)

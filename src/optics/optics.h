@@ -58,7 +58,7 @@ double optics_abbe_number(const optics_ior_model *m);
 /* One dielectric interface, light going from index n1 into n2, cos_i = cos θ_i ∈ [0, 1].
  * Power coefficients for the beam's flux (T = 1 − R exactly, the beam's cross-section change
  * is the geometry's business). Under TIR, r_s = r_p = 1 and the reflected s and p waves
- * pick up phases φ_s, φ_p; `retardance` = φ_s − φ_p.
+ * pick up phases φ_s, φ_p; the retardance is δ = φ_s − φ_p.
  * Convention (fresnel.c): fields exp(i(ωt − k·r)), every beam's frame (s, p = d × s) with s
  * shared by the incident, reflected and refracted beams, so r_p = −r_s at normal incidence.
  * Under TIR tan(φ_s/2) = √(sin²θ − n²)/cos θ, tan(φ_p/2) = √(sin²θ − n²)/(n² cos θ), n = n2/n1,
@@ -68,13 +68,17 @@ typedef struct optics_fresnel {
     double r_s, r_p;   /* reflectance per polarisation */
     double t_s, t_p;   /* transmittance per polarisation, 1 − r */
     double cos_t;      /* cos θ_t, 0 under TIR */
-    double retardance; /* phase of the reflected s wave minus that of the p wave, radians */
+    /* cos δ and sin δ of the retardance δ, the phase of the reflected s wave minus that of
+     * the p wave: what the Mueller matrices need, found without trigonometric functions */
+    double cos_ret, sin_ret;
     bool tir;
 } optics_fresnel;
 
 optics_fresnel optics_fresnel_dielectric(double cos_i, double n1, double n2);
 /* Unpolarised reflectance, (r_s + r_p) / 2. */
 double optics_fresnel_unpolarized(double cos_i, double n1, double n2);
+/* The retardance δ in radians, atan2(sin_ret, cos_ret): in (−π, 0] under TIR, else 0 or π. */
+double optics_fresnel_retardance(const optics_fresnel *f);
 
 /* ---- polarisation: Stokes vectors and Mueller matrices -------------------------------- */
 
@@ -92,6 +96,11 @@ typedef struct optics_mueller {
 optics_mueller optics_mueller_reflect(const optics_fresnel *f);
 optics_mueller optics_mueller_transmit(const optics_fresnel *f);
 optics_stokes optics_mueller_apply(const optics_mueller *m, optics_stokes s);
+/* Both Mueller products at once, reflected and transmitted Stokes vectors of `in`, without
+ * building the matrices (the tracer's inner loop): equal to optics_mueller_apply of
+ * optics_mueller_reflect and optics_mueller_transmit. */
+void optics_fresnel_stokes(const optics_fresnel *f, optics_stokes in, optics_stokes *reflected,
+                           optics_stokes *transmitted);
 /* Rotates the reference frame by angle phi (radians) about the direction of travel. */
 optics_stokes optics_stokes_rotate(optics_stokes s, double phi);
 optics_stokes optics_stokes_unpolarized(double flux);

@@ -10,7 +10,7 @@ static const double pi = 3.14159265358979323846;
 static bool finite_fresnel(const optics_fresnel *f)
 {
     return isfinite(f->r_s) && isfinite(f->r_p) && isfinite(f->t_s) && isfinite(f->t_p) &&
-           isfinite(f->cos_t) && isfinite(f->retardance);
+           isfinite(f->cos_t) && isfinite(optics_fresnel_retardance(f));
 }
 
 static void test_normal_incidence(void)
@@ -109,7 +109,7 @@ static void test_critical_continuity(void)
         CHECK(finite_fresnel(&lo) && finite_fresnel(&hi));
         CHECK_NEAR(lo.r_s, hi.r_s, 1e-4);
         CHECK_NEAR(lo.r_p, hi.r_p, 1e-4);
-        CHECK(fabs(hi.retardance) < 1e-4); /* the TIR phases start from 0 */
+        CHECK(fabs(optics_fresnel_retardance(&hi)) < 1e-4); /* the TIR phases start from 0 */
         /* exactly at the critical angle and its floating-point neighbours */
         double c = sqrt(1.0 - 1.0 / (n * n));
         double cs[3] = {nextafter(c, 0.0), c, nextafter(c, 1.0)};
@@ -197,7 +197,7 @@ static void test_complex_amplitudes(void)
                 CHECK_NEAR(f.r_s, cabs(rs) * cabs(rs), 1e-12);
                 CHECK_NEAR(f.r_p, cabs(rp) * cabs(rp), 1e-12);
                 if (cabs(rp) > 1e-6)
-                    CHECK_NEAR(wrap(f.retardance - (carg(rs) - carg(rp))), 0.0, 1e-9);
+                    CHECK_NEAR(wrap(optics_fresnel_retardance(&f) - (carg(rs) - carg(rp))), 0.0, 1e-9);
             }
         }
     }
@@ -216,10 +216,10 @@ static void test_tir_retardance(void)
             double c = cos(theta), s2 = sin(theta) * sin(theta), q = sqrt(s2 - n * n);
             optics_fresnel f = optics_fresnel_dielectric(c, ns[i], 1.0);
             CHECK(f.tir);
-            CHECK_NEAR(-f.retardance, 2.0 * atan(c * q / s2), 1e-12);
-            CHECK_NEAR(f.retardance, 2.0 * atan(q / c) - 2.0 * atan(q / (n * n * c)), 1e-12);
-            if (-f.retardance > best) {
-                best = -f.retardance;
+            CHECK_NEAR(-optics_fresnel_retardance(&f), 2.0 * atan(c * q / s2), 1e-12);
+            CHECK_NEAR(optics_fresnel_retardance(&f), 2.0 * atan(q / c) - 2.0 * atan(q / (n * n * c)), 1e-12);
+            if (-optics_fresnel_retardance(&f) > best) {
+                best = -optics_fresnel_retardance(&f);
                 theta_best = theta;
             }
         }

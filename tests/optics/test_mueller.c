@@ -150,6 +150,11 @@ static void test_against_jones(void)
                           stokes_of((jones){rs * e.s, rp * e.p}), 1e-12);
         check_stokes_near(optics_mueller_apply(&mt, in),
                           stokes_of((jones){ts * e.s, tp * e.p}), 1e-12);
+        /* the tracer's matrix-free form, against the same fields */
+        optics_stokes r, t;
+        optics_fresnel_stokes(&f, in, &r, &t);
+        check_stokes_near(r, stokes_of((jones){rs * e.s, rp * e.p}), 1e-12);
+        check_stokes_near(t, stokes_of((jones){ts * e.s, tp * e.p}), 1e-12);
     }
 }
 
