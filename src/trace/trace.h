@@ -47,6 +47,9 @@ typedef struct trace_desc {
                                       a spent budget cuts later faces and samples). The
                                       default is TRACE_DEFAULT_MAX_BEAMS, lowered to what
                                       a quarter of the physical memory holds */
+    bool plane_only;               /* true: exit beams that miss the plane are counted (in
+                                      exit_flux and missed_plane) but not kept, nor batched:
+                                      all a render needs */
 } trace_desc;
 
 /* One event of a path: the face and what happened there. */
@@ -94,7 +97,7 @@ typedef struct trace_stats {
     double plane_flux;    /* the part of exit_flux whose beams reach the plane */
     double absorbed_flux; /* Beer–Lambert inside */
     double cutoff_flux;   /* depth, min-flux, beam-budget and sliver cut-offs */
-    long beams, batches;
+    long beams, batches;  /* exit beams kept (with plane_only, those reaching the plane) */
     long cut_by_depth, cut_by_flux, cut_by_budget;
     int traced_samples; /* 1 when the material has no dispersion, whatever N was asked */
     double trace_ms;

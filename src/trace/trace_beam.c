@@ -87,8 +87,8 @@ static split fresnel_split(const trace_tracer *tr, double flux, optics_stokes po
             trace_stokes_turn(pol, vec3_dot(s_new, s_axis), vec3_dot(s_new, vec3_cross(d, s_axis)));
         out.s_axis = s_new;
     }
-    optics_mueller mr = optics_mueller_reflect(&f), mt = optics_mueller_transmit(&f);
-    optics_stokes sr = optics_mueller_apply(&mr, pol), st = optics_mueller_apply(&mt, pol);
+    optics_stokes sr, st;
+    optics_fresnel_stokes(&f, pol, &sr, &st);
     double r = f.tir ? 1.0 : fmin(fmax(sr.s[0], 0.0), 1.0);
     out.flux_r = flux * r;
     out.flux_t = f.tir ? 0.0 : flux - out.flux_r;
@@ -173,6 +173,14 @@ static bool emit_beam(trace_tracer *tr, const trace_vtx *v, int n, vec3 dir, dou
         cut(tr, flux, &tr->st->cut_by_sliver);
         return true;
     }
+    bool reaches = reaches_plane(tr, v, n, dir);
+    trace_sum_add(&tr->exit, flux);
+    if (reaches)
+        trace_sum_add(&tr->on_plane, flux);
+    else
+        tr->st->missed_plane++;
+    if (!reaches && tr->desc->plane_only)
+        return true;
     trace_beam *b = &r->beams[r->beam_count++];
     *b = (trace_beam){.sample = tr->sample,
                       .caster = tr->caster,
@@ -189,12 +197,7 @@ static bool emit_beam(trace_tracer *tr, const trace_vtx *v, int n, vec3 dir, dou
     r->vertex_count += m;
     memcpy(r->events + r->event_count, tr->s->path, sizeof *r->events * (size_t)event_count);
     r->event_count += event_count;
-    b->reaches_plane = reaches_plane(tr, v, n, dir);
-    trace_sum_add(&tr->exit, flux);
-    if (b->reaches_plane)
-        trace_sum_add(&tr->on_plane, flux);
-    else
-        tr->st->missed_plane++;
+    b->reaches_plane = reaches;
     return true;
 }
 
@@ -355,40 +358,50 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
     }
     if (flo[0] >= hi[0] || fhi[0] <= lo[0] || flo[1] >= hi[1] || fhi[1] <= lo[1])
         return 0;
-    trace_pt2 *a = s->clip_a, *c = s->clip_b;
-    memcpy(a, s->pts + p_first, sizeof *a * (size_t)m);
+    /* Ping-pong between the clip buffers, starting from the beam itself, which stays intact. */
+    const trace_pt2 *a = s->pts + p_first;
+    trace_pt2 *c = s->clip_a, *spare = s->clip_b;
     int n = m;
     double tol = 1e-12 * max2(hi[0] - lo[0], hi[1] - lo[1]);
     for (int j = 0; j < k && n > 0; j++) {
         const double *p0 = s->proj + 2 * idx[j], *p1 = s->proj + 2 * idx[(j + 1) % k];
-        n = trace_clip_halfplane(a, n, p0[0], p0[1], p1[0], p1[1], TRACE_LABEL(event, j), tol, c);
-        trace_pt2 *t = a;
-        a = c, c = t;
+        int kept = trace_clip_halfplane(a, n, p0[0], p0[1], p1[0], p1[1], TRACE_LABEL(event, j),
+                                        tol, c);
+        if (kept < 0)
+            continue;
+        n = kept;
+        a = c;
+        c = spare;
+        spare = (trace_pt2 *)a;
     }
-    n = trace_polygon_clean(a, n, tol);
-    if (n < 3)
-        return 0;
-    memcpy(s->pts + s->pt_count, a, sizeof *a * (size_t)n);
-    return n;
+    trace_pt2 *out = s->pts + s->pt_count;
+    memcpy(out, a, sizeof *a * (size_t)n);
+    n = trace_polygon_clean(out, n, tol);
+    return n < 3 ? 0 : n;
 }
 
 /* Distance along d from face f's plane to face g's plane at each piece vertex, added to
  * the path lengths; then the attenuation integrals before and after the segment. */
 static void piece_integrals(trace_tracer *tr, const inner_beam *b, trace_piece *pc, vec3 e1,
-                            vec3 e2)
+                            vec3 e2, double area)
 {
     trace_scratch *s = tr->s;
     vec3 nf = tr->poly->face_planes[b->face].normal, ng = tr->poly->face_planes[pc->face].normal;
     double df = s->plane_d[b->face], dg = s->plane_d[pc->face];
     double nfd = vec3_dot(nf, b->dir), ngd = vec3_dot(ng, b->dir);
     trace_pt2 *p = s->pts + pc->first;
-    pc->pre = trace_polygon_transmitted(p, pc->count, tr->kappa, NULL);
+    /* Without absorption both integrals are the area: one fan sum less, and post == pre
+     * exactly, so no flux is booked as absorbed. */
+    bool clear = !(tr->kappa > 0.0);
+    pc->pre = clear ? area : trace_polygon_transmitted(p, pc->count, tr->kappa, NULL);
     for (int i = 0; i < pc->count; i++) {
         vec3 q = vec3_add(vec3_scale(e1, p[i].x), vec3_scale(e2, p[i].y));
         double t = (dg - vec3_dot(ng, q)) / ngd - (df - vec3_dot(nf, q)) / nfd;
-        p[i].path += fmax(t, 0.0);
+        p[i].path += t > 0.0 ? t : 0.0;
     }
     pc->post = trace_polygon_transmitted(p, pc->count, tr->kappa, &pc->mean_path);
+    if (clear)
+        pc->post = pc->pre;
 }
 
 static bool reserve_level(trace_tracer *tr, int m)
@@ -448,7 +461,7 @@ static int add_piece(trace_tracer *tr, level *lv, int g)
     *pc = (trace_piece){
         .face = g, .first = s->pt_count, .count = n, .sliver = area <= 1e-15 * lv->area};
     s->pt_count += n;
-    piece_integrals(tr, lv->b, pc, lv->e1, lv->e2);
+    piece_integrals(tr, lv->b, pc, lv->e1, lv->e2, area);
     lv->covered += pc->pre;
     return n;
 }
@@ -474,8 +487,9 @@ static int exit_face(const trace_tracer *tr, vec3 c, vec3 d, int skip)
     return best;
 }
 
-/* The same face found by walking over the surface, for casters with many faces where the
- * scan above, once per beam, would cost faces × beams: from face g the walk steps across the
+/* The same face found by walking over the surface, which visits a few faces where the scan
+ * above visits all (on the brilliant it takes 10 % fewer instructions of the whole trace, and
+ * far more on casters with many faces): from face g the walk steps across the
  * edge that leads most along d (g facing away from d) or that the ray's point on g's plane
  * lies farthest beyond; it ends on the face whose polygon holds that point. Walks on convex
  * polyhedra end in practice; one that has not after `steps` returns -1 (the caller scans). */
@@ -489,12 +503,11 @@ static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int ste
         double den = vec3_dot(n, d);
         vec3 x = den > 0.0 ? vec3_madd(c, d, (tr->s->plane_d[g] - vec3_dot(n, c)) / den) : c;
         const int *idx = p->face_vertices + p->face_first[g];
+        const vec3 *outs = tr->s->edge_out + p->face_first[g];
         int k = p->face_vertex_count[g], best = -1;
         double best_s = den > 0.0 ? tol : -INFINITY;
         for (int j = 0; j < k; j++) {
-            vec3 a = v[idx[j]], b = v[idx[(j + 1) % k]];
-            vec3 out = vec3_normalize(vec3_cross(vec3_sub(b, a), n));
-            double s = den > 0.0 ? vec3_dot(vec3_sub(x, a), out) : vec3_dot(out, d);
+            double s = den > 0.0 ? vec3_dot(vec3_sub(x, v[idx[j]]), outs[j]) : vec3_dot(outs[j], d);
             if (s > best_s)
                 best_s = s, best = j;
         }
@@ -506,9 +519,6 @@ static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int ste
     }
     return -1;
 }
-
-/* Casters with more faces than this find the exit face by walking (exit_face_walk). */
-#define WALK_MIN_FACES 256
 
 /* The pieces tile the beam's cross-section like the faces tile the object's far side, so
  * from the face where the beam's centroid leaves a flood fill across the face edges that the
@@ -548,9 +558,8 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     for (int i = 0; i < lv->m; i++)
         c = vec3_add(c, v[i].p);
     c = vec3_scale(c, 1.0 / lv->m);
-    int faces = tr->poly->face_count, seed = -1;
-    if (faces > WALK_MIN_FACES)
-        seed = exit_face_walk(tr, c, lv->b->dir, lv->b->face, 64 + 4 * (int)sqrt((double)faces));
+    int faces = tr->poly->face_count;
+    int seed = exit_face_walk(tr, c, lv->b->dir, lv->b->face, 64 + 4 * (int)sqrt((double)faces));
     if (seed < 0)
         seed = exit_face(tr, c, lv->b->dir, lv->b->face);
     if (seed >= 0 && front_candidate(tr, lv, seed))

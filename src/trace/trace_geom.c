@@ -21,12 +21,17 @@ static trace_pt2 lerp_pt(const trace_pt2 *p, const trace_pt2 *q, double t, int32
  * whose pulled-back constraints coincide, like the parallel faces of a box) leaves that edge
  * and its label alone instead of letting rounding pick one; the pieces may then overlap by
  * that much, which the caller's flux normalisation absorbs. Path lengths are interpolated
- * linearly, which is exact because they are affine. */
+ * linearly, which is exact because they are affine. Returns the vertex count of the result, or
+ * -1 when every vertex is inside: out is not written then, the input is the result. */
 int trace_clip_halfplane(const trace_pt2 *in, int n, double ax, double ay, double bx, double by,
                          int32_t label, double tol, trace_pt2 *out)
 {
     double dx = bx - ax, dy = by - ay, eps = -tol * sqrt(dx * dx + dy * dy);
-    int m = 0;
+    int m = 0, inside = 0;
+    while (inside < n && side_of(ax, ay, dx, dy, &in[inside]) >= eps)
+        inside++;
+    if (inside == n)
+        return -1; /* most lines of a face miss the beam: no copy then */
     double s_a = side_of(ax, ay, dx, dy, &in[0]);
     for (int i = 0; i < n; i++) {
         const trace_pt2 *p = &in[i], *q = &in[i + 1 < n ? i + 1 : 0];

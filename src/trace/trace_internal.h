@@ -63,7 +63,8 @@ bool trace_grow(void **p, int *cap, long need, size_t size);
 
 /* Keeps the part of the convex polygon in[0..n) (counter-clockwise) left of the directed line
  * a → b, points within distance tol of it included; the edge made along the line gets
- * `label`. out must hold n + 1 vertices. */
+ * `label`. out must hold n + 1 vertices. Returns the result's vertex count, or -1 when the
+ * whole polygon is inside (out is not written: in is the result). */
 int trace_clip_halfplane(const trace_pt2 *in, int n, double ax, double ay, double bx, double by,
                          int32_t label, double tol, trace_pt2 *out);
 /* Drops vertices whose outgoing edge is shorter than tol; returns the new count. */
@@ -112,6 +113,8 @@ typedef struct trace_scratch {
     int plane_capacity;
     int32_t *neighbour; /* per face-vertex slot: the face across the edge starting there */
     int neighbour_capacity;
+    vec3 *edge_out; /* per face-vertex slot: unit vector in the face's plane, out of that edge */
+    int edge_out_capacity;
     trace_edge *edges; /* for building neighbour */
     int edge_capacity;
     int32_t *stamp, *queue; /* per face: flood-fill marks and queue */

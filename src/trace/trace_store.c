@@ -30,6 +30,7 @@ static void scratch_free(trace_scratch *s)
     free(s->plane_d);
     free(s->face_centre);
     free(s->neighbour);
+    free(s->edge_out);
     free(s->edges);
     free(s->stamp);
     free(s->vstamp);

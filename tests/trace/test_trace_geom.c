@@ -64,7 +64,7 @@ static void clipping(void)
     CHECK_NEAR(mean, 0.125 + 0.5 + 0.5 * 0.0, 1e-14);
     /* a line missing the polygon keeps or removes it whole */
     CHECK(trace_clip_halfplane(sq, 4, 2, 1, 2, 0, 7, 0.0, out) == 0);
-    CHECK(trace_clip_halfplane(sq, 4, 2, 0, 2, 1, 7, 0.0, out) == 4);
+    CHECK(trace_clip_halfplane(sq, 4, 2, 0, 2, 1, 7, 0.0, out) == -1); /* all inside */
     /* cleaning drops zero-length edges and keeps the labels of the real ones */
     trace_pt2 dup[5] = {{0, 0, 0, 1}, {1, 0, 0, 2}, {1, 0, 0, 3}, {1, 1, 0, 4}, {0, 1, 0, 5}};
     CHECK(trace_polygon_clean(dup, 5, 1e-12) == 4);
