@@ -31,7 +31,8 @@ cx_status report_frame_trace(const report_frame_desc *desc, report_frame *f, cx_
                      .ior = desc->ior,
                      .depth = desc->depth,
                      .min_flux = desc->min_flux,
-                     .max_beams = desc->max_beams};
+                     .max_beams = desc->max_beams,
+                     .plane_only = true};
     int repeats = repeats_of(desc);
     double *ms = calloc((size_t)repeats, sizeof *ms);
     if (!ms)
