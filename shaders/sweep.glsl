@@ -64,24 +64,33 @@ float sweep_extent(uint n)
     return e;
 }
 
-// Smallest root of c.x + c.y t + c.z t² in (after, 1), else 1. Stable q form; a root is
-// formed only when its magnitude is < 1, so no division by zero or overflow.
-float sweep_next_root(vec3 c, float after)
+// The roots of c.x + c.y t + c.z t² that can lie in (0, 1), by the stable q form: a root is
+// formed only when its magnitude is < 1, so no division by zero or overflow; 2 marks none.
+vec2 sweep_roots(vec3 c)
 {
+    vec2 r = vec2(2.0);
     float disc = c.y * c.y - 4.0 * c.z * c.x;
-    float next = 1.0;
-    if (disc < 0.0) return next;
+    if (disc < 0.0) return r;
     float sgn = c.y >= 0.0 ? 1.0 : -1.0;
     float q = -0.5 * (c.y + sgn * sqrt(disc));
-    if (abs(q) < abs(c.z)) {
-        float r = q / c.z;
-        if (r > after && r < next) next = r;
-    }
-    if (abs(c.x) < abs(q)) {
-        float r = c.x / q;
-        if (r > after && r < next) next = r;
-    }
+    if (abs(q) < abs(c.z)) r.x = q / c.z;
+    if (abs(c.x) < abs(q)) r.y = c.x / q;
+    return r;
+}
+
+// The smallest of the roots r in (after, 1), else 1.
+float sweep_root_after(vec2 r, float after)
+{
+    float next = 1.0;
+    if (r.x > after && r.x < next) next = r.x;
+    if (r.y > after && r.y < next) next = r.y;
     return next;
+}
+
+// Smallest root of c.x + c.y t + c.z t² in (after, 1), else 1.
+float sweep_next_root(vec3 c, float after)
+{
+    return sweep_root_after(sweep_roots(c), after);
 }
 
 // Edge i's function at x: (c0, c1, c2) of c0 + c1 t + c2 t², scaled to max |c| = 1, and w = 1;
@@ -107,6 +116,12 @@ vec4 sweep_edge_poly(vec2 x, uint n, uint i, float tol)
     return vec4(c, 1.0);
 }
 
+// Sweeps of at most this many vertices keep their edge functions and roots at x for all the
+// passes of sweep_coverage, instead of forming them again in each (the twin has the same).
+#define SWEEP_CACHED_EDGES 8
+vec3 sweep_cache_c[SWEEP_CACHED_EDGES];
+vec2 sweep_cache_r[SWEEP_CACHED_EDGES];
+
 // (i0, i1) = (∫_T (1 − t) dt, ∫_T t dt), T = { t in [0, 1] : x in P(t) }.
 vec2 sweep_coverage(vec2 x, uint n)
 {
@@ -114,19 +129,39 @@ vec2 sweep_coverage(vec2 x, uint n)
     if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return s;
     float tol = SWEEP_COINCIDENT_REL * sweep_extent(n);
     if (!(tol < 3.0e38)) return s;
+    // A degenerate edge is cached as the zero function without roots: it never decides.
+    bool cached = n <= uint(SWEEP_CACHED_EDGES);
+    if (cached) {
+        // Constant trip counts, so the compiler can unroll and keep the cache in registers.
+        for (uint i = 0u; i < uint(SWEEP_CACHED_EDGES); i++) {
+            vec4 p = i < n ? sweep_edge_poly(x, n, i, tol) : vec4(0.0);
+            sweep_cache_c[i] = p.w == 0.0 ? vec3(0.0) : p.xyz;
+            sweep_cache_r[i] = p.w == 0.0 ? vec2(2.0) : sweep_roots(p.xyz);
+        }
+    }
     // Piece by piece: each pass tests [t0, t1] at its midpoint and finds the next breakpoint.
     float t0 = 0.0, t1 = 0.0;
     for (uint pass = 0u; pass < 2u * n + 2u; pass++) {
         float mid = 0.5 * (t0 + t1), next = 1.0;
         bool pos = false, neg = false;
-        for (uint i = 0u; i < n; i++) {
-            vec4 p = sweep_edge_poly(x, n, i, tol);
-            if (p.w == 0.0) continue;
-            vec3 c = vec3(p.x, p.y, p.z);
-            float e = (c.z * mid + c.y) * mid + c.x;
-            pos = pos || e > 0.0;
-            neg = neg || e < 0.0;
-            next = min(next, sweep_next_root(c, t1));
+        if (cached) {
+            for (uint i = 0u; i < uint(SWEEP_CACHED_EDGES); i++) {
+                vec3 c = sweep_cache_c[i];
+                float e = (c.z * mid + c.y) * mid + c.x;
+                pos = pos || e > 0.0;
+                neg = neg || e < 0.0;
+                next = min(next, sweep_root_after(sweep_cache_r[i], t1));
+            }
+        } else {
+            for (uint i = 0u; i < n; i++) {
+                vec4 p = sweep_edge_poly(x, n, i, tol);
+                if (p.w == 0.0) continue;
+                vec3 c = p.xyz;
+                float e = (c.z * mid + c.y) * mid + c.x;
+                pos = pos || e > 0.0;
+                neg = neg || e < 0.0;
+                next = min(next, sweep_next_root(c, t1));
+            }
         }
         if (pos != neg && t1 > t0) {
             float len = t1 - t0, m1 = len * mid;

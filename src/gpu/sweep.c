@@ -45,27 +45,37 @@ double sweep_extent(const double (*pa)[2], const double (*pb)[2], int n)
     return e;
 }
 
-/* The smallest root of c0 + c1 t + c2 t² in (after, 1), or 1 if there is none; after >= 0.
+/* The roots of c0 + c1 t + c2 t² that can lie in (0, 1), in r[0..1]; 2 marks none.
  * Stable form (Numerical Recipes §5.6): q = −(c1 + sign(c1) √disc) / 2, roots q / c2 and
  * c0 / q. A root is formed only when its magnitude is below 1 (|q| < |c2|, |c0| < |q|), so
  * there is never a division by zero or an overflow, and the linear (c2 = 0) and constant
  * cases fall out of the same two lines: a tiny c2 just sends q / c2 out of range. */
-static double sweep_next_root(const double c[3], double after)
+static void sweep_roots(const double c[3], double r[2])
 {
+    r[0] = r[1] = 2.0;
     double disc = c[1] * c[1] - 4.0 * c[2] * c[0];
-    double next = 1.0;
-    if (disc < 0.0) return next;
+    if (disc < 0.0) return;
     double sgn = c[1] >= 0.0 ? 1.0 : -1.0;
     double q = -0.5 * (c[1] + sgn * sqrt(disc));
-    if (fabs(q) < fabs(c[2])) {
-        double r = q / c[2];
-        if (r > after && r < next) next = r;
-    }
-    if (fabs(c[0]) < fabs(q)) {
-        double r = c[0] / q;
-        if (r > after && r < next) next = r;
-    }
+    if (fabs(q) < fabs(c[2])) r[0] = q / c[2];
+    if (fabs(c[0]) < fabs(q)) r[1] = c[0] / q;
+}
+
+/* The smallest of the roots r in (after, 1), or 1 if there is none; after >= 0. */
+static double sweep_root_after(const double r[2], double after)
+{
+    double next = 1.0;
+    if (r[0] > after && r[0] < next) next = r[0];
+    if (r[1] > after && r[1] < next) next = r[1];
     return next;
+}
+
+/* The smallest root of c0 + c1 t + c2 t² in (after, 1), or 1 if there is none. */
+static double sweep_next_root(const double c[3], double after)
+{
+    double r[2];
+    sweep_roots(c, r);
+    return sweep_root_after(r, after);
 }
 
 /* Edge function of edge i at x as c0 + c1 t + c2 t², scaled so max |c_k| = 1 (only its sign
@@ -105,6 +115,21 @@ void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)
     if (n < 3 || n > SWEEP_MAX_VERTICES) return;
     double tol = SWEEP_COINCIDENT_REL * sweep_extent(pa, pb, n);
     if (!isfinite(tol)) return;
+    /* Sweeps of at most SWEEP_CACHED_EDGES vertices form their edge functions and roots at x
+     * once for all the passes below (the shader's loops over the cache have a constant trip
+     * count, so it stays in registers). A degenerate edge is cached as the zero function
+     * without roots: it never decides. */
+    double cache_c[SWEEP_CACHED_EDGES][3], cache_r[SWEEP_CACHED_EDGES][2];
+    int cached = n <= SWEEP_CACHED_EDGES;
+    if (cached) {
+        for (int i = 0; i < SWEEP_CACHED_EDGES; i++) {
+            double c[3] = {0.0, 0.0, 0.0};
+            int ok = i < n && sweep_edge_poly(x, pa, pb, n, i, tol, c);
+            for (int k = 0; k < 3; k++) cache_c[i][k] = ok ? c[k] : 0.0;
+            if (ok) sweep_roots(c, cache_r[i]);
+            else cache_r[i][0] = cache_r[i][1] = 2.0;
+        }
+    }
     /* Walk [0, 1] piece by piece: one pass over the edges tests the piece [t0, t1] at its
      * midpoint and finds the next breakpoint after t1 (the smallest edge root beyond it).
      * Breakpoints strictly increase, and there are at most 2n, so 2n + 2 passes suffice. */
@@ -112,13 +137,23 @@ void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)
     for (int pass = 0; pass < 2 * n + 2; pass++) {
         double mid = 0.5 * (t0 + t1), next = 1.0;
         int pos = 0, neg = 0;
-        for (int i = 0; i < n; i++) {
-            double c[3];
-            if (!sweep_edge_poly(x, pa, pb, n, i, tol, c)) continue;
-            double e = (c[2] * mid + c[1]) * mid + c[0];
-            pos |= e > 0.0;
-            neg |= e < 0.0;
-            next = min2(next, sweep_next_root(c, t1));
+        if (cached) {
+            for (int i = 0; i < SWEEP_CACHED_EDGES; i++) {
+                const double *c = cache_c[i];
+                double e = (c[2] * mid + c[1]) * mid + c[0];
+                pos |= e > 0.0;
+                neg |= e < 0.0;
+                next = min2(next, sweep_root_after(cache_r[i], t1));
+            }
+        } else {
+            for (int i = 0; i < n; i++) {
+                double c[3];
+                if (!sweep_edge_poly(x, pa, pb, n, i, tol, c)) continue;
+                double e = (c[2] * mid + c[1]) * mid + c[0];
+                pos |= e > 0.0;
+                neg |= e < 0.0;
+                next = min2(next, sweep_next_root(c, t1));
+            }
         }
         if (pos != neg && t1 > t0) {
             /* ∫_t0^t1 t dt = (t1 − t0)(t0 + t1)/2, and ∫ (1 − t) dt is the rest of the length. */

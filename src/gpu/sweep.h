@@ -33,6 +33,9 @@
 /* Largest vertex count a sweep polygon may have; the GLSL twin bounds its loops with it.
  * Functions given n outside [1, SWEEP_MAX_VERTICES] (or [3, …] where stated) return zeros. Must equal SWEEP_MAX_VERTICES in shaders/sweep.glsl (a test checks). */
 #define SWEEP_MAX_VERTICES 64
+/* Sweeps of at most this many vertices keep their edge functions at x between the passes of
+ * sweep_coverage. Must equal SWEEP_CACHED_EDGES in shaders/sweep.glsl (a test checks). */
+#define SWEEP_CACHED_EDGES 8
 
 /* Two consecutive vertices no farther apart (∞-norm) than SWEEP_COINCIDENT_REL · sweep_extent() in both P_a and
  * P_b form a degenerate edge: its edge function is rounding noise and must not exclude points,

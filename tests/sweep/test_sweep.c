@@ -390,7 +390,7 @@ static void test_robust(void)
     CHECK(i0 == 0.0 && i1 == 0.0);
 }
 
-/* The GLSL twin must use the same vertex bound. */
+/* The GLSL twin must use the same vertex bound and edge cache size. */
 static void test_glsl_constants(const char *shader_dir)
 {
     char path[1024], line[256];
@@ -401,12 +401,16 @@ static void test_glsl_constants(const char *shader_dir)
     if (!f) return;
     while (fgets(line, sizeof line, f)) {
         int v;
-        if (sscanf(line, "#define SWEEP_MAX_VERTICES %d", &v) != 1) continue;
-        found = 1;
-        CHECK(v == SWEEP_MAX_VERTICES);
+        if (sscanf(line, "#define SWEEP_MAX_VERTICES %d", &v) == 1) {
+            found |= 1;
+            CHECK(v == SWEEP_MAX_VERTICES);
+        } else if (sscanf(line, "#define SWEEP_CACHED_EDGES %d", &v) == 1) {
+            found |= 2;
+            CHECK(v == SWEEP_CACHED_EDGES);
+        }
     }
     fclose(f);
-    CHECK(found);
+    CHECK(found == 3);
 }
 
 static double now_ns(void)
