@@ -8,6 +8,15 @@
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
+#if defined(__linux__) && defined(__has_include)
+#if __has_include(<X11/Xlib.h>)
+#define VIEW_HAVE_X11 1
+#define GLFW_EXPOSE_NATIVE_X11
+#include <GLFW/glfw3native.h>
+#include <sys/socket.h>
+#endif
+#endif
+
 #include "io/image.h"
 #include "view/view_internal.h"
 
@@ -24,6 +33,27 @@ static VkResult create_surface(VkInstance instance, void *user, VkSurfaceKHR *su
 }
 
 /* ---- start-up ------------------------------------------------------------------------- */
+
+/* Mesa's X11 presentation for CPU devices (without MIT-SHM) writes each frame, width × height
+ * × 4 bytes, into the X connection's socket and returns once the kernel holds it all. With the
+ * usual send buffer (about 200 kB) the present waits for the server to read most of the frame;
+ * one that holds a whole frame lets it return at once, and the server takes the frame in while
+ * the next one renders. Best effort: the kernel caps it at net.core.wmem_max, and a GPU's
+ * presentation does not go through the socket at all. */
+static void fit_x11_send_buffer(int width, int height)
+{
+#ifdef VIEW_HAVE_X11
+    Display *display = glfwGetX11Display();
+    if (!display || width <= 0 || height <= 0)
+        return;
+    int fd = ConnectionNumber(display), want = width * height * 4 + (64 << 10), have = 0;
+    socklen_t size = sizeof have;
+    if (getsockopt(fd, SOL_SOCKET, SO_SNDBUF, &have, &size) == 0 && have < want)
+        setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &want, sizeof want);
+#else
+    (void)width, (void)height;
+#endif
+}
 
 static cx_status open_window(view_app *app, cx_diag *d)
 {
@@ -67,6 +97,7 @@ static cx_status open_vulkan(view_app *app, cx_diag *d)
     if (vk_swapchain_create(&app->ctx, &sd, &app->sc, d) != CX_OK)
         return d->status;
     app->has_swapchain = true;
+    fit_x11_send_buffer((int)app->sc.extent.width, (int)app->sc.extent.height);
     if (view_gpu_create(&app->ctx, app->sc.format, app->sc.depth_format, &app->g, d) != CX_OK)
         return d->status;
     view_gpu_bind_plane(&app->ctx, &app->g, gpu_renderer_plane_view(&app->plane));
@@ -141,7 +172,7 @@ static cx_status update_caustic(view_app *app, view_timing *t, cx_diag *d)
         app->need_trace = false;
         app->need_plane = true;
     }
-    if (app->need_mesh || app->need_plane) /* the view may still sample the image */
+    if (app->need_mesh || app->need_plane || app->need_exposure) /* frames may still sample */
         keep_gpu_ms(app, view_gpu_wait(&app->ctx, &app->g));
     if (app->need_mesh && view_gpu_mesh(&app->ctx, &app->g, &app->world.scene, d) != CX_OK)
         return d->status;
@@ -158,7 +189,10 @@ static cx_status update_caustic(view_app *app, view_timing *t, cx_diag *d)
         return CX_OK;
     /* While the light or the gem moves, a half-size single-sample preview keeps the frame rate;
      * the full image follows once motion has stopped for VIEW_REFINE_S. Scripted runs other
-     * than the benchmark always render in full, so screenshots are comparable. */
+     * than the benchmark always render in full, so screenshots are comparable. The preview
+     * keeps the frame's integration mode: a discrete preview renders about 3 times faster on
+     * lavapipe, but breaks every spectral streak into its samples exactly while the user
+     * watches the rainbow move. */
     bool preview = t->retraced && (!app->scripted || app->desc.bench);
     gpu_renderer *target = preview ? &app->preview : &app->plane;
     if (app->bound != target) { /* the view has finished sampling: waited for above */
@@ -224,6 +258,8 @@ static cx_status rebuild_swapchain(view_app *app, bool *drawable, cx_diag *d)
     *drawable = fw > 0 && fh > 0;
     if (!*drawable)
         return CX_OK; /* minimised: keep the old swapchain until there is an area again */
+    VkResult ignored; /* the old swapchain's last frame: out of date or not, it goes */
+    view_gpu_present(&app->ctx, &app->g, &app->sc, &ignored);
     view_gpu_wait(&app->ctx, &app->g);
     vk_swapchain_desc sd = {.width = fw, .height = fh, .vsync = app->desc.vsync};
     cx_diag area = {0};
@@ -236,6 +272,7 @@ static cx_status rebuild_swapchain(view_app *app, bool *drawable, cx_diag *d)
         return diag_fail(d, s, "%s", area.message);
     if (app->sc.format != app->g.colour_format)
         return diag_fail(d, CX_RUNTIME, "view: the surface changed its format");
+    fit_x11_send_buffer((int)app->sc.extent.width, (int)app->sc.extent.height);
     app->need_swapchain = false;
     return CX_OK;
 }
@@ -255,7 +292,7 @@ static cx_status draw(view_app *app, view_timing *t, cx_diag *d)
         return d->status;
     if (!drawable)
         return CX_OK;
-    keep_gpu_ms(app, view_gpu_wait(&app->ctx, &app->g));
+    keep_gpu_ms(app, view_gpu_next(&app->ctx, &app->g));
     t->view_gpu_ms = app->view_gpu_ms;
     view_overlay(app);
     view_frame fr;
@@ -282,17 +319,37 @@ static cx_status draw(view_app *app, view_timing *t, cx_diag *d)
 
 /* ---- the loop ------------------------------------------------------------------------- */
 
-static void wait_or_poll(view_app *app)
+/* Shows a frame left waiting by a deferred present. One the window system rejected as out of
+ * date is drawn again into the rebuilt swapchain. */
+static void flush_present(view_app *app)
+{
+    VkResult r;
+    view_gpu_present(&app->ctx, &app->g, &app->sc, &r);
+    if (r != VK_SUCCESS)
+        app->need_swapchain = true;
+    if (r == VK_ERROR_OUT_OF_DATE_KHR)
+        app->need_draw = true;
+}
+
+static bool busy(view_app *app)
 {
     int fw, fh;
     glfwGetFramebufferSize(app->window, &fw, &fh);
-    bool busy = app->need_trace || app->need_plane || app->need_mesh || app->need_draw ||
+    bool work = app->need_trace || app->need_plane || app->need_mesh || app->need_draw ||
                 app->want_screenshot;
-    busy = busy && fw > 0 && fh > 0; /* minimised: nothing can be drawn until it is restored */
+    return work && fw > 0 && fh > 0; /* minimised: nothing can be drawn until it is restored */
+}
+
+static void wait_or_poll(view_app *app)
+{
+    glfwPollEvents();
+    if (app->scripted || busy(app))
+        return; /* a frame to draw: a deferred present goes out with it */
+    flush_present(app); /* the loop may sleep: show the last frame first */
+    if (busy(app))
+        return;
     double refine_in = app->preview_s + VIEW_REFINE_S - now_ms() * 1e-3;
-    if (app->scripted || busy)
-        glfwPollEvents();
-    else if (app->refine_pending)
+    if (app->refine_pending)
         glfwWaitEventsTimeout(refine_in > 0.0 ? refine_in : 0.0);
     else
         glfwWaitEvents(); /* nothing to do until something happens */
@@ -336,6 +393,8 @@ static cx_status frame(view_app *app, cx_diag *d)
         return d->status;
     if ((app->need_draw || app->want_screenshot) && draw(app, &t, d) != CX_OK)
         return d->status;
+    if (!t.drawn)
+        flush_present(app); /* nothing followed the last frame: show it now */
     t.frame_ms = now_ms() - t0;
     t.wavelengths = app->world.has_samples ? app->world.samples.count : 0;
     t.depth = app->set.depth;
@@ -356,6 +415,7 @@ static cx_status run(view_app *app, cx_diag *d)
     while (!finished(app))
         if (frame(app, d) != CX_OK)
             return d->status;
+    flush_present(app);
     return CX_OK;
 }
 

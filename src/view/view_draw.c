@@ -1,5 +1,6 @@
-/* One view frame: acquire, record plane, gem, edges and overlay, submit, present; and the
- * screenshot copy of the presented image. */
+/* One view frame: acquire, record plane, gem, edges and overlay, submit, present (at once,
+ * or just before the next frame's submission); and the screenshot copy of the presented
+ * image. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -72,8 +73,9 @@ static void begin_rendering(VkCommandBuffer cmd, const vk_swapchain *sc, uint32_
 static void record_scene(VkCommandBuffer cmd, const view_gpu *g, const vk_swapchain *sc,
                          const view_draw *desc)
 {
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, g->layout, 0, 1, &g->set, 0,
-                            NULL);
+    const view_slot *slot = &g->slots[g->slot];
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, g->layout, 0, 1, &slot->set,
+                            0, NULL);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, g->plane);
     vkCmdDraw(cmd, 6, 1, 0, 0);
     VkDeviceSize offset = 0;
@@ -86,12 +88,12 @@ static void record_scene(VkCommandBuffer cmd, const view_gpu *g, const vk_swapch
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, g->edges);
         vkCmdDraw(cmd, (uint32_t)g->edge_vertices, 1, (uint32_t)g->triangle_vertices, 0);
     }
-    if (g->text_vertices > 0) {
+    if (slot->text_vertices > 0) {
         float size[2] = {(float)sc->extent.width, (float)sc->extent.height};
-        vkCmdBindVertexBuffers(cmd, 0, 1, &g->text.buffer, &offset);
+        vkCmdBindVertexBuffers(cmd, 0, 1, &slot->text.buffer, &offset);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, g->overlay);
         vkCmdPushConstants(cmd, g->layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof size, size);
-        vkCmdDraw(cmd, (uint32_t)g->text_vertices, 1, 0, 0);
+        vkCmdDraw(cmd, (uint32_t)slot->text_vertices, 1, 0, 0);
     }
 }
 
@@ -140,36 +142,47 @@ static void record_finish(VkCommandBuffer cmd, const view_gpu *g, const vk_swapc
 static cx_status record(const vk_context *ctx, view_gpu *g, const vk_swapchain *sc,
                         const view_draw *desc, uint32_t index, bool copy, cx_diag *d)
 {
-    VkCommandBuffer cmd = g->cmd;
+    view_slot *slot = &g->slots[g->slot];
+    VkCommandBuffer cmd = slot->cmd;
+    uint32_t query = 2u * (uint32_t)g->slot;
     VkCommandBufferBeginInfo begin = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
                                       .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
     if (vk_check(vkResetCommandBuffer(cmd, 0), "vkResetCommandBuffer", d) != CX_OK ||
         vk_check(vkBeginCommandBuffer(cmd, &begin), "vkBeginCommandBuffer", d) != CX_OK)
         return d->status;
-    g->queries_written = ctx->timestamp_valid_bits != 0;
-    if (g->queries_written) {
-        vkCmdResetQueryPool(cmd, g->queries, 0, 2);
-        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, g->queries, 0);
+    slot->queries_written = ctx->timestamp_valid_bits != 0;
+    if (slot->queries_written) {
+        vkCmdResetQueryPool(cmd, g->queries, query, 2);
+        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, g->queries, query);
     }
     begin_rendering(cmd, sc, index);
     record_scene(cmd, g, sc, desc);
     vkCmdEndRendering(cmd);
-    if (g->queries_written)
-        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, g->queries, 1);
+    if (slot->queries_written)
+        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, g->queries,
+                             query + 1);
     record_finish(cmd, g, sc, index, copy);
+    if (slot->queries_written) {
+        vkCmdCopyQueryPoolResults(cmd, g->queries, query, 2, slot->times.buffer, 0,
+                                  sizeof(uint64_t), VK_QUERY_RESULT_64_BIT |
+                                  VK_QUERY_RESULT_WAIT_BIT);
+        vk_barrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    }
     return vk_check(vkEndCommandBuffer(cmd), "vkEndCommandBuffer", d);
 }
 
 static cx_status submit(const vk_context *ctx, view_gpu *g, uint32_t index, cx_diag *d)
 {
+    view_slot *slot = &g->slots[g->slot];
     VkSemaphoreSubmitInfo wait = {.sType = VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO,
-                                  .semaphore = g->acquired,
+                                  .semaphore = slot->acquired,
                                   .stageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT};
     VkSemaphoreSubmitInfo signal = {.sType = VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO,
                                     .semaphore = g->rendered[index],
                                     .stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT};
     VkCommandBufferSubmitInfo cmd = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
-                                     .commandBuffer = g->cmd};
+                                     .commandBuffer = slot->cmd};
     VkSubmitInfo2 info = {.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
                           .waitSemaphoreInfoCount = 1,
                           .pWaitSemaphoreInfos = &wait,
@@ -177,10 +190,33 @@ static cx_status submit(const vk_context *ctx, view_gpu *g, uint32_t index, cx_d
                           .pCommandBufferInfos = &cmd,
                           .signalSemaphoreInfoCount = 1,
                           .pSignalSemaphoreInfos = &signal};
-    if (vk_check(vkQueueSubmit2(ctx->queue, 1, &info, g->fence), "vkQueueSubmit2", d) != CX_OK)
+    if (vk_check(vkQueueSubmit2(ctx->queue, 1, &info, slot->fence), "vkQueueSubmit2", d) !=
+        CX_OK)
         return d->status;
-    g->fence_pending = true;
+    slot->fence_pending = true;
     return CX_OK;
+}
+
+static VkResult present_image(const vk_context *ctx, const view_gpu *g, const vk_swapchain *sc,
+                              uint32_t index)
+{
+    VkPresentInfoKHR info = {.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR,
+                             .waitSemaphoreCount = 1,
+                             .pWaitSemaphores = &g->rendered[index],
+                             .swapchainCount = 1,
+                             .pSwapchains = &sc->swapchain,
+                             .pImageIndices = &index};
+    return vkQueuePresentKHR(ctx->queue, &info);
+}
+
+void view_gpu_present(const vk_context *ctx, view_gpu *g, const vk_swapchain *sc,
+                      VkResult *present)
+{
+    *present = VK_SUCCESS;
+    if (!g->present_pending)
+        return;
+    g->present_pending = false;
+    *present = present_image(ctx, g, sc, g->pending_image);
 }
 
 cx_status view_draw_frame(const vk_context *ctx, view_gpu *g, const vk_swapchain *sc,
@@ -188,8 +224,8 @@ cx_status view_draw_frame(const vk_context *ctx, view_gpu *g, const vk_swapchain
 {
     *present = VK_SUCCESS;
     uint32_t index = 0;
-    VkResult r = vkAcquireNextImageKHR(ctx->device, sc->swapchain, UINT64_MAX, g->acquired,
-                                       VK_NULL_HANDLE, &index);
+    VkResult r = vkAcquireNextImageKHR(ctx->device, sc->swapchain, UINT64_MAX,
+                                       g->slots[g->slot].acquired, VK_NULL_HANDLE, &index);
     if (r == VK_ERROR_OUT_OF_DATE_KHR) {
         *present = r;
         return CX_OK;
@@ -197,24 +233,30 @@ cx_status view_draw_frame(const vk_context *ctx, view_gpu *g, const vk_swapchain
     if (r != VK_SUBOPTIMAL_KHR && vk_check(r, "vkAcquireNextImageKHR", d) != CX_OK)
         return d->status;
     bool copy = desc->screenshot && sc->can_copy;
+    if (!copy && desc->screenshot)
+        return diag_fail(d, CX_RUNTIME, "the surface does not allow reading its images back");
     if (copy && ensure_screenshot_buffer(ctx, g, sc, d) != CX_OK)
         return d->status;
-    memcpy(g->frame.mapped, desc->frame, sizeof *desc->frame);
-    if (record(ctx, g, sc, desc, index, copy, d) != CX_OK || submit(ctx, g, index, d) != CX_OK)
+    memcpy(g->slots[g->slot].frame.mapped, desc->frame, sizeof *desc->frame);
+    if (record(ctx, g, sc, desc, index, copy, d) != CX_OK)
         return d->status;
-    VkPresentInfoKHR info = {.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR,
-                             .waitSemaphoreCount = 1,
-                             .pWaitSemaphores = &g->rendered[index],
-                             .swapchainCount = 1,
-                             .pSwapchains = &sc->swapchain,
-                             .pImageIndices = &index};
-    VkResult p = vkQueuePresentKHR(ctx->queue, &info);
+    /* Deferred, the frame before this one goes out before this one is submitted: a CPU
+     * device's present waits for everything submitted before it, so presenting after the
+     * submission would wait for this frame too. This frame then renders while the window
+     * system digests the copy (the next acquire waits for that). */
+    VkResult p = VK_SUCCESS;
+    if (g->defer_present)
+        view_gpu_present(ctx, g, sc, &p);
+    if (submit(ctx, g, index, d) != CX_OK)
+        return d->status;
+    if (!g->defer_present)
+        p = present_image(ctx, g, sc, index);
+    g->present_pending = g->defer_present;
+    g->pending_image = index;
     if (p == VK_ERROR_OUT_OF_DATE_KHR || p == VK_SUBOPTIMAL_KHR || r == VK_SUBOPTIMAL_KHR) {
         *present = p == VK_SUCCESS ? r : p;
         return CX_OK;
     }
-    if (!copy && desc->screenshot)
-        return diag_fail(d, CX_RUNTIME, "the surface does not allow reading its images back");
     return vk_check(p, "vkQueuePresentKHR", d);
 }
 

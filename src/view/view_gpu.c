@@ -58,32 +58,37 @@ static cx_status create_set_layout(const vk_context *ctx, view_gpu *g, cx_diag *
                     "vkCreatePipelineLayout", d);
 }
 
-static cx_status create_set(const vk_context *ctx, view_gpu *g, cx_diag *d)
+static cx_status create_sets(const vk_context *ctx, view_gpu *g, cx_diag *d)
 {
-    VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
+    VkDescriptorPoolSize sizes[2] = {
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VIEW_FRAMES_IN_FLIGHT},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VIEW_FRAMES_IN_FLIGHT}};
     VkDescriptorPoolCreateInfo pool = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
-                                       .maxSets = 1,
+                                       .maxSets = VIEW_FRAMES_IN_FLIGHT,
                                        .poolSizeCount = 2,
                                        .pPoolSizes = sizes};
     if (vk_check(vkCreateDescriptorPool(ctx->device, &pool, NULL, &g->pool),
                  "vkCreateDescriptorPool", d) != CX_OK)
         return d->status;
-    VkDescriptorSetAllocateInfo alloc = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
-                                         .descriptorPool = g->pool,
-                                         .descriptorSetCount = 1,
-                                         .pSetLayouts = &g->set_layout};
-    if (vk_check(vkAllocateDescriptorSets(ctx->device, &alloc, &g->set),
-                 "vkAllocateDescriptorSets", d) != CX_OK)
-        return d->status;
-    VkDescriptorBufferInfo frame = {g->frame.buffer, 0, sizeof(view_frame)};
-    VkWriteDescriptorSet write = {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
-                                  .dstSet = g->set,
-                                  .dstBinding = VIEW_BINDING_FRAME,
-                                  .descriptorCount = 1,
-                                  .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-                                  .pBufferInfo = &frame};
-    vkUpdateDescriptorSets(ctx->device, 1, &write, 0, NULL);
+    for (int k = 0; k < VIEW_FRAMES_IN_FLIGHT; k++) {
+        view_slot *s = &g->slots[k];
+        VkDescriptorSetAllocateInfo alloc = {
+            .sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
+            .descriptorPool = g->pool,
+            .descriptorSetCount = 1,
+            .pSetLayouts = &g->set_layout};
+        if (vk_check(vkAllocateDescriptorSets(ctx->device, &alloc, &s->set),
+                     "vkAllocateDescriptorSets", d) != CX_OK)
+            return d->status;
+        VkDescriptorBufferInfo frame = {s->frame.buffer, 0, sizeof(view_frame)};
+        VkWriteDescriptorSet write = {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
+                                      .dstSet = s->set,
+                                      .dstBinding = VIEW_BINDING_FRAME,
+                                      .descriptorCount = 1,
+                                      .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                                      .pBufferInfo = &frame};
+        vkUpdateDescriptorSets(ctx->device, 1, &write, 0, NULL);
+    }
     return CX_OK;
 }
 
@@ -238,7 +243,7 @@ static cx_status create_pipelines(const vk_context *ctx, view_gpu *g, VkFormat d
     return CX_OK;
 }
 
-static cx_status create_sync(const vk_context *ctx, view_gpu *g, cx_diag *d)
+static cx_status create_slot(const vk_context *ctx, view_slot *s, cx_diag *d)
 {
     VkCommandBufferAllocateInfo alloc = {.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
                                          .commandPool = ctx->command_pool,
@@ -246,28 +251,6 @@ static cx_status create_sync(const vk_context *ctx, view_gpu *g, cx_diag *d)
                                          .commandBufferCount = 1};
     VkFenceCreateInfo fence = {.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     VkSemaphoreCreateInfo sem = {.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    VkQueryPoolCreateInfo queries = {.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
-                                     .queryType = VK_QUERY_TYPE_TIMESTAMP,
-                                     .queryCount = QUERY_COUNT};
-    if (vk_check(vkAllocateCommandBuffers(ctx->device, &alloc, &g->cmd),
-                 "vkAllocateCommandBuffers", d) != CX_OK ||
-        vk_check(vkCreateFence(ctx->device, &fence, NULL, &g->fence), "vkCreateFence", d) ||
-        vk_check(vkCreateSemaphore(ctx->device, &sem, NULL, &g->acquired), "vkCreateSemaphore",
-                 d) ||
-        vk_check(vkCreateQueryPool(ctx->device, &queries, NULL, &g->queries),
-                 "vkCreateQueryPool", d))
-        return d->status;
-    for (int k = 0; k < VK_SWAPCHAIN_MAX_IMAGES; k++)
-        if (vk_check(vkCreateSemaphore(ctx->device, &sem, NULL, &g->rendered[k]),
-                     "vkCreateSemaphore", d) != CX_OK)
-            return d->status;
-    return CX_OK;
-}
-
-cx_status view_gpu_create(const vk_context *ctx, VkFormat colour, VkFormat depth, view_gpu *g,
-                          cx_diag *d)
-{
-    *g = (view_gpu){.colour_format = colour};
     vk_buffer_desc frame = {.size_bytes = sizeof(view_frame),
                             .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                             .host_visible = true,
@@ -276,15 +259,71 @@ cx_status view_gpu_create(const vk_context *ctx, VkFormat colour, VkFormat depth
                            .usage = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
                            .host_visible = true,
                            .name = "view overlay"};
-    if (vk_buffer_create(ctx, &frame, &g->frame, d) != CX_OK ||
-        vk_buffer_create(ctx, &text, &g->text, d) != CX_OK ||
-        create_set_layout(ctx, g, d) != CX_OK || create_set(ctx, g, d) != CX_OK ||
-        create_sampler(ctx, g, d) != CX_OK || create_pipelines(ctx, g, depth, d) != CX_OK ||
-        create_sync(ctx, g, d) != CX_OK) {
+    vk_buffer_desc times = {.size_bytes = QUERY_COUNT * sizeof(uint64_t),
+                            .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                            .host_visible = true,
+                            .name = "view timestamps"};
+    if (vk_check(vkAllocateCommandBuffers(ctx->device, &alloc, &s->cmd),
+                 "vkAllocateCommandBuffers", d) != CX_OK ||
+        vk_check(vkCreateFence(ctx->device, &fence, NULL, &s->fence), "vkCreateFence", d) ||
+        vk_check(vkCreateSemaphore(ctx->device, &sem, NULL, &s->acquired), "vkCreateSemaphore",
+                 d) ||
+        vk_buffer_create(ctx, &frame, &s->frame, d) != CX_OK ||
+        vk_buffer_create(ctx, &text, &s->text, d) != CX_OK ||
+        vk_buffer_create(ctx, &times, &s->times, d) != CX_OK)
+        return d->status;
+    return CX_OK;
+}
+
+static cx_status create_sync(const vk_context *ctx, view_gpu *g, cx_diag *d)
+{
+    VkSemaphoreCreateInfo sem = {.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+    VkQueryPoolCreateInfo queries = {.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
+                                     .queryType = VK_QUERY_TYPE_TIMESTAMP,
+                                     .queryCount = QUERY_COUNT * VIEW_FRAMES_IN_FLIGHT};
+    if (vk_check(vkCreateQueryPool(ctx->device, &queries, NULL, &g->queries),
+                 "vkCreateQueryPool", d) != CX_OK)
+        return d->status;
+    for (int k = 0; k < VIEW_FRAMES_IN_FLIGHT; k++)
+        if (create_slot(ctx, &g->slots[k], d) != CX_OK)
+            return d->status;
+    for (int k = 0; k < VK_SWAPCHAIN_MAX_IMAGES; k++)
+        if (vk_check(vkCreateSemaphore(ctx->device, &sem, NULL, &g->rendered[k]),
+                     "vkCreateSemaphore", d) != CX_OK)
+            return d->status;
+    return CX_OK;
+}
+
+/* A CPU device's window system (Mesa's X11 without MIT-SHM) copies the image to the server
+ * inside vkQueuePresentKHR, on this thread, and the next acquire waits for the server to
+ * take it in. Presenting each frame only when the next one is recorded, just before its
+ * submission, lets the next frame render during that wait instead of after it. Elsewhere
+ * the present returns at once and deferring it would only add a frame of latency. */
+cx_status view_gpu_create(const vk_context *ctx, VkFormat colour, VkFormat depth, view_gpu *g,
+                          cx_diag *d)
+{
+    *g = (view_gpu){.colour_format = colour,
+                    .defer_present = ctx->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU};
+    if (create_sync(ctx, g, d) != CX_OK || create_set_layout(ctx, g, d) != CX_OK ||
+        create_sets(ctx, g, d) != CX_OK || create_sampler(ctx, g, d) != CX_OK ||
+        create_pipelines(ctx, g, depth, d) != CX_OK) {
         view_gpu_destroy(ctx, g);
         return d->status;
     }
     return CX_OK;
+}
+
+static void destroy_slot(const vk_context *ctx, view_slot *s)
+{
+    if (s->acquired)
+        vkDestroySemaphore(ctx->device, s->acquired, NULL);
+    if (s->fence)
+        vkDestroyFence(ctx->device, s->fence, NULL);
+    if (s->cmd)
+        vkFreeCommandBuffers(ctx->device, ctx->command_pool, 1, &s->cmd);
+    vk_buffer_destroy(ctx, &s->times);
+    vk_buffer_destroy(ctx, &s->text);
+    vk_buffer_destroy(ctx, &s->frame);
 }
 
 void view_gpu_destroy(const vk_context *ctx, view_gpu *g)
@@ -301,12 +340,8 @@ void view_gpu_destroy(const vk_context *ctx, view_gpu *g)
             vkDestroySemaphore(ctx->device, g->rendered[k], NULL);
     if (g->queries)
         vkDestroyQueryPool(ctx->device, g->queries, NULL);
-    if (g->acquired)
-        vkDestroySemaphore(ctx->device, g->acquired, NULL);
-    if (g->fence)
-        vkDestroyFence(ctx->device, g->fence, NULL);
-    if (g->cmd)
-        vkFreeCommandBuffers(ctx->device, ctx->command_pool, 1, &g->cmd);
+    for (int k = 0; k < VIEW_FRAMES_IN_FLIGHT; k++)
+        destroy_slot(ctx, &g->slots[k]);
     if (g->sampler)
         vkDestroySampler(ctx->device, g->sampler, NULL);
     if (g->pool)
@@ -316,22 +351,22 @@ void view_gpu_destroy(const vk_context *ctx, view_gpu *g)
     if (g->set_layout)
         vkDestroyDescriptorSetLayout(ctx->device, g->set_layout, NULL);
     vk_buffer_destroy(ctx, &g->screenshot);
-    vk_buffer_destroy(ctx, &g->text);
     vk_buffer_destroy(ctx, &g->mesh);
-    vk_buffer_destroy(ctx, &g->frame);
     *g = (view_gpu){0};
 }
 
 void view_gpu_bind_plane(const vk_context *ctx, view_gpu *g, VkImageView plane)
 {
     VkDescriptorImageInfo image = {g->sampler, plane, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet write = {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
-                                  .dstSet = g->set,
-                                  .dstBinding = VIEW_BINDING_PLANE,
-                                  .descriptorCount = 1,
-                                  .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                                  .pImageInfo = &image};
-    vkUpdateDescriptorSets(ctx->device, 1, &write, 0, NULL);
+    for (int k = 0; k < VIEW_FRAMES_IN_FLIGHT; k++) {
+        VkWriteDescriptorSet write = {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
+                                      .dstSet = g->slots[k].set,
+                                      .dstBinding = VIEW_BINDING_PLANE,
+                                      .descriptorCount = 1,
+                                      .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                      .pImageInfo = &image};
+        vkUpdateDescriptorSets(ctx->device, 1, &write, 0, NULL);
+    }
 }
 
 static void set_vertex(view_vertex *v, vec3 p, vec3 n)
@@ -389,18 +424,35 @@ cx_status view_gpu_mesh(const vk_context *ctx, view_gpu *g, const scene *s, cx_d
     return CX_OK;
 }
 
+/* Waits for slot k's frame; its GPU time in ms, 0 without timestamps or frame. The
+ * timestamps come from the slot's own copy: vkGetQueryPoolResults may wait for the whole
+ * device (lavapipe's does), which would also wait for the frame behind this one. */
+static double wait_slot(const vk_context *ctx, view_gpu *g, int k)
+{
+    view_slot *s = &g->slots[k];
+    if (!s->fence_pending)
+        return 0.0;
+    vkWaitForFences(ctx->device, 1, &s->fence, VK_TRUE, UINT64_MAX);
+    vkResetFences(ctx->device, 1, &s->fence);
+    s->fence_pending = false;
+    if (!s->queries_written || !ctx->timestamp_valid_bits)
+        return 0.0;
+    const uint64_t *t = s->times.mapped;
+    return (double)(t[1] - t[0]) * ctx->properties.limits.timestampPeriod * 1e-6;
+}
+
 double view_gpu_wait(const vk_context *ctx, view_gpu *g)
 {
-    if (!g->fence_pending)
-        return 0.0;
-    vkWaitForFences(ctx->device, 1, &g->fence, VK_TRUE, UINT64_MAX);
-    vkResetFences(ctx->device, 1, &g->fence);
-    g->fence_pending = false;
-    if (!g->queries_written || !ctx->timestamp_valid_bits)
-        return 0.0;
-    uint64_t t[QUERY_COUNT];
-    if (vkGetQueryPoolResults(ctx->device, g->queries, 0, QUERY_COUNT, sizeof t, t, sizeof t[0],
-                              VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) != VK_SUCCESS)
-        return 0.0;
-    return (double)(t[1] - t[0]) * ctx->properties.limits.timestampPeriod * 1e-6;
+    double ms = 0.0;
+    for (int k = 1; k <= VIEW_FRAMES_IN_FLIGHT; k++) { /* oldest first, the current slot last */
+        double t = wait_slot(ctx, g, (g->slot + k) % VIEW_FRAMES_IN_FLIGHT);
+        ms = t > 0.0 ? t : ms;
+    }
+    return ms;
+}
+
+double view_gpu_next(const vk_context *ctx, view_gpu *g)
+{
+    g->slot = (g->slot + 1) % VIEW_FRAMES_IN_FLIGHT;
+    return wait_slot(ctx, g, g->slot);
 }

@@ -108,27 +108,40 @@ cx_status view_world_trace(view_world *w, const view_settings *s, cx_diag *d);
 /* ---- GPU side (view_gpu.c, view_draw.c) ----------------------------------------------- */
 
 #define VIEW_TEXT_MAX_VERTICES 60000
+/* Frames recorded ahead of the GPU: while the window system takes one frame in (on a CPU
+ * device the next acquire waits for the X server to read it), the next one renders. */
+#define VIEW_FRAMES_IN_FLIGHT 2
+
+/* What one frame in flight owns: the host writes its uniforms and overlay while the other
+ * slot's frame may still be rendering. */
+typedef struct view_slot {
+    VkCommandBuffer cmd;
+    VkFence fence;
+    bool fence_pending, queries_written;
+    VkSemaphore acquired;   /* the swapchain image is ready to be drawn */
+    VkDescriptorSet set;    /* this slot's frame uniforms and the shared plane sampler */
+    vk_buffer frame;        /* view_frame, host-visible */
+    vk_buffer text;         /* view_text_vertex triangles */
+    long text_vertices;
+    vk_buffer times;        /* the frame's two timestamps, copied out by its own commands */
+} view_slot;
 
 typedef struct view_gpu {
     VkDescriptorSetLayout set_layout;
     VkPipelineLayout layout;
     VkDescriptorPool pool;
-    VkDescriptorSet set;
     VkSampler sampler;
     VkPipeline plane, gem_back, gem_front, edges, overlay;
-    vk_buffer frame;        /* view_frame, host-visible */
     vk_buffer mesh;         /* gem triangles then edge lines, view_vertex */
     long triangle_vertices, edge_vertices;
-    vk_buffer text;         /* view_text_vertex triangles */
-    long text_vertices;
     vk_buffer screenshot;   /* read-back of one swapchain image */
-    VkCommandBuffer cmd;
-    VkFence fence;          /* the frame in flight */
-    bool fence_pending;
-    VkSemaphore acquired;
+    view_slot slots[VIEW_FRAMES_IN_FLIGHT];
+    int slot;               /* the slot being filled, after view_gpu_next */
     VkSemaphore rendered[VK_SWAPCHAIN_MAX_IMAGES];
-    VkQueryPool queries;
-    bool queries_written;
+    VkQueryPool queries;    /* two timestamps per slot */
+    bool defer_present;     /* present each frame just before the next one is submitted */
+    bool present_pending;   /* a submitted frame waits for its present */
+    uint32_t pending_image;
     VkFormat colour_format; /* the pipelines were built for it */
 } view_gpu;
 
@@ -137,19 +150,29 @@ cx_status view_gpu_create(const vk_context *ctx, VkFormat colour, VkFormat depth
 void view_gpu_destroy(const vk_context *ctx, view_gpu *g);
 /* Rebuilds the gem's face and edge vertices from the scene (the GPU must be idle). */
 cx_status view_gpu_mesh(const vk_context *ctx, view_gpu *g, const scene *s, cx_diag *d);
-/* Points the plane sampler at the renderer's image. */
+/* Points the plane sampler at the renderer's image (no frame may be in flight). */
 void view_gpu_bind_plane(const vk_context *ctx, view_gpu *g, VkImageView plane);
-/* Waits for the frame in flight; returns its GPU time in ms (0 without timestamps). */
+/* Waits for every frame in flight; returns the latest one's GPU time in ms (0 without
+ * timestamps or when none was in flight). */
 double view_gpu_wait(const vk_context *ctx, view_gpu *g);
+/* Moves to the next slot and waits for the frame it last held; returns that frame's GPU
+ * time as view_gpu_wait does. The slot's uniforms and overlay may then be written. */
+double view_gpu_next(const vk_context *ctx, view_gpu *g);
+/* Presents the frame left waiting by a deferred present, if any; its result in *present. */
+void view_gpu_present(const vk_context *ctx, view_gpu *g, const vk_swapchain *sc,
+                      VkResult *present);
 
 typedef struct view_draw {
     const view_frame *frame;
     bool gem, screenshot;
 } view_draw;
 
-/* Records, submits and presents one frame into the swapchain. VK_ERROR_OUT_OF_DATE_KHR and
- * VK_SUBOPTIMAL_KHR come back in *present (the caller rebuilds the swapchain). With
- * screenshot, the image is also copied to g->screenshot (view_gpu_wait, then read it). */
+/* Records and submits one frame into the swapchain of the current slot (view_gpu_next
+ * first), then presents it; or, with g->defer_present, presents the frame before it between
+ * recording and submitting this one, and leaves this one pending (view_gpu_present).
+ * VK_ERROR_OUT_OF_DATE_KHR and VK_SUBOPTIMAL_KHR of the acquire or of the present come back
+ * in *present (the caller rebuilds the swapchain). With screenshot, the image is also copied
+ * to g->screenshot (view_gpu_wait, then read it). */
 cx_status view_draw_frame(const vk_context *ctx, view_gpu *g, const vk_swapchain *sc,
                           const view_draw *desc, VkResult *present, cx_diag *d);
 /* Writes the last screenshot copy as an 8-bit RGB PNG. */
@@ -170,7 +193,7 @@ typedef struct view_timing {
     double trace_ms;      /* CPU trace, 0 when not re-traced */
     double plane_ms;      /* re-integration on the GPU, wall time, 0 when not redone */
     double plane_gpu_ms;  /* ... its GPU time */
-    double view_gpu_ms;   /* the view pass's GPU time (of the previous drawn frame) */
+    double view_gpu_ms;   /* the view pass's GPU time (of an earlier drawn frame) */
     bool drawn, retraced, reintegrated;
     int wavelengths, depth;
     gpu_integrate integrate;

@@ -44,14 +44,15 @@ void view_overlay(view_app *app)
     const view_settings *s = &app->set;
     char line[1400];
     snprintf(line, sizeof line,
-             "fps %.1f  trace %.1f ms  GPU %.1f ms (caustic %.1f ms)  beams %ld  N %d  %s\n"
+             "fps %.1f  trace %.1f ms  GPU %.1f ms (caustic %.1f ms)  beams on plane %ld  N %d  %s\n"
              "depth %d  dispersion x%.2f  polarisation %s  EV %+.1f  H: help",
              app->fps, app->world.trace_ms, app->view_gpu_ms, app->plane_stats.gpu_ms,
              app->world.trace_ok ? app->world.trace.stats.beams : 0L,
              app->world.has_samples ? app->world.samples.count : s->wavelengths,
              view_mode_name(s->integrate), s->depth, s->dispersion_scale,
              s->polarization_off ? "off" : "on", s->exposure_ev);
-    view_text_vertex *v = app->g.text.mapped;
+    view_slot *slot = &app->g.slots[app->g.slot]; /* view_gpu_next has freed it */
+    view_text_vertex *v = slot->text.mapped;
     long n = s->overlay_off ? 0
                             : view_text_panel(v, VIEW_TEXT_MAX_VERTICES, 10, 10, TEXT_SCALE, line,
                                               WHITE);
@@ -61,7 +62,7 @@ void view_overlay(view_app *app)
     if (s->help)
         n += view_text_panel(v + n, VIEW_TEXT_MAX_VERTICES - n, 10, 100, TEXT_SCALE, help_text,
                              WHITE);
-    app->g.text_vertices = n;
+    slot->text_vertices = n;
 }
 
 cx_status view_timing_add(view_app *app, const view_timing *t, cx_diag *d)

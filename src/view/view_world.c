@@ -186,7 +186,8 @@ cx_status view_world_trace(view_world *w, const view_settings *s, cx_diag *d)
                        .samples = &w->samples,
                        .ior = w->used_iors,
                        .depth = s->depth,
-                       .polarization_off = s->polarization_off};
+                       .polarization_off = s->polarization_off,
+                       .plane_only = true}; /* the view shows the plane's caustic only */
     double t0 = now_ms();
     cx_status st = trace_run(&desc, &w->trace, d);
     w->trace_ms = now_ms() - t0;
