@@ -135,21 +135,25 @@ static cx_status bench_one(const bench_opts *o, bench_state *b, const bench_case
         return d->status;
     gpu_frame_desc f = frame_desc(b, c);
     gpu_frame_stats st;
-    double *gpu = calloc((size_t)o->frames, sizeof *gpu);
-    double *frame = calloc((size_t)o->frames, sizeof *frame);
-    cx_status s = gpu && frame ? gpu_render_frame(&b->renderer, &f, NULL, &st, d) /* warm-up */
-                               : diag_fail(d, CX_RUNTIME, "out of memory");
+    /* per frame: GPU, its compute and raster parts, and upload + GPU + read-back */
+    double *ms = calloc(4 * (size_t)o->frames, sizeof *ms);
+    double *gpu = ms, *compute = ms + o->frames, *raster = ms + 2 * o->frames;
+    double *frame = ms + 3 * o->frames;
+    cx_status s = ms ? gpu_render_frame(&b->renderer, &f, NULL, &st, d) /* warm-up */
+                     : diag_fail(d, CX_RUNTIME, "out of memory");
     for (int k = 0; s == CX_OK && k < o->frames; k++) {
         s = gpu_render_frame(&b->renderer, &f, NULL, &st, d);
         gpu[k] = st.gpu_ms;
+        compute[k] = st.compute_ms;
+        raster[k] = st.raster_ms;
         frame[k] = st.upload_ms + st.gpu_ms + st.readback_ms;
     }
     if (s == CX_OK)
-        printf("%-11s N=%-3d %8ld draws   gpu %9.3f ms   upload+gpu+readback %9.3f ms\n",
+        printf("%-11s N=%-3d %8ld draws   gpu %9.3f ms (compute %7.3f, raster %8.3f)   "
+               "upload+gpu+readback %9.3f ms\n",
                c->name, b->samples.count, st.draws, median(gpu, o->frames),
-               median(frame, o->frames));
-    free(gpu);
-    free(frame);
+               median(compute, o->frames), median(raster, o->frames), median(frame, o->frames));
+    free(ms);
     return s;
 }
 
