@@ -84,8 +84,8 @@ static cx_status check_caster(const trace_desc *desc, int c, cx_diag *d)
     const scene_polyhedron *p = &cs->poly;
     if (!p->closed || !p->convex)
         return diag_fail(d, CX_INPUT,
-                         "trace: caster '%s' is %s; the exact trace_tracer handles closed "
-                         "convex casters only",
+                         "trace: caster '%s' is %s; the exact tracer handles closed convex "
+                         "casters only",
                          cs->name, !p->closed ? "not closed" : "not convex");
     if (p->face_count < 4 || p->vertex_count < 4)
         return diag_fail(d, CX_INPUT, "trace: caster '%s' has no volume", cs->name);
@@ -116,8 +116,8 @@ static cx_status check_desc(const trace_desc *desc, cx_diag *d)
     const scene_light *l = traced_light(desc->scene, &fallback);
     if (l->type != SCENE_LIGHT_DIRECTIONAL)
         return diag_fail(d, CX_INPUT,
-                         "trace: light '%s' is a %s light; the exact trace_tracer handles "
-                         "directional lights only",
+                         "trace: light '%s' is a %s light; the exact tracer handles directional "
+                         "lights only",
                          l->name, l->type == SCENE_LIGHT_POINT ? "point" : "spot");
     double len = vec3_length(l->direction), e = l->intensity * rgb_luminance(l->color);
     if (!(len > 0.0) || !isfinite(len) || !(e >= 0.0) || !isfinite(e))
@@ -334,6 +334,11 @@ static double ms_since(const struct timespec *t0)
     struct timespec t1;
     clock_gettime(CLOCK_MONOTONIC, &t1);
     return (double)(t1.tv_sec - t0->tv_sec) * 1e3 + (double)(t1.tv_nsec - t0->tv_nsec) * 1e-6;
+}
+
+cx_status trace_check(const trace_desc *desc, cx_diag *d)
+{
+    return check_desc(desc, d);
 }
 
 cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)

@@ -131,6 +131,9 @@ typedef struct trace_result {
 /* Traces every caster (convex, closed) under the scene's light (directional only: point and
  * spot lights fail with CX_INPUT). Casters are traced independently of each other. */
 cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d);
+/* The checks trace_run starts with, alone: CX_INPUT with trace_run's message when it would
+ * refuse the scene (a caster that is not closed and convex, a point or spot light...). */
+cx_status trace_check(const trace_desc *desc, cx_diag *d);
 /* True when some caster's result depends on the wavelength: n(λ) not constant (iors: the
  * [caster_count] models, NULL = from the materials), or a coloured volume attenuation.
  * When false, one wavelength sample carrying the whole spectrum is exact. */

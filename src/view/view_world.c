@@ -67,6 +67,20 @@ static cx_status keep_originals(view_world *w, cx_diag *d)
     return CX_OK;
 }
 
+/* A scene the tracer would refuse (a caster that is not convex, a point light) is the file's
+ * error, found before the scene replaces the current one. */
+static cx_status check_traceable(const view_world *w, const view_desc *desc, cx_diag *d)
+{
+    optics_samples sm;
+    optics_samples_desc sd = {.count = desc->wavelengths > 0 ? desc->wavelengths : 3};
+    if (optics_samples_init(&sm, &sd, d) != CX_OK)
+        return d->status;
+    trace_desc td = {.scene = &w->scene, .samples = &sm, .ior = w->iors, .depth = desc->depth};
+    cx_status s = trace_check(&td, d);
+    optics_samples_deinit(&sm);
+    return s;
+}
+
 cx_status view_world_load(view_world *w, const view_desc *desc, const char *path, cx_diag *d)
 {
     view_world next = {0};
@@ -79,6 +93,8 @@ cx_status view_world_load(view_world *w, const view_desc *desc, const char *path
     else if (next.scene.caster_count == 0)
         s = diag_fail(d, CX_INPUT, "%s: no caster (closed transparent mesh) to light",
                       next.scene.path);
+    if (s == CX_OK)
+        s = check_traceable(&next, desc, d);
     if (s == CX_OK)
         s = keep_originals(&next, d);
     if (s != CX_OK) {

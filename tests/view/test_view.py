@@ -217,4 +217,18 @@ t, fr = timings("drop.json")
 check(not fr[2]["retraced"], "a bad drop re-traced")
 check(fr[4]["retraced"] and t["scene"].endswith("prism.gltf"), "the good drop loaded")
 
+# A file that loads but that the tracer refuses (a point light) is bad too: the scene stays.
+untraceable = os.path.join(data, "hostile", "point_light.gltf")
+s = script("drop_point.txt", f"1 screenshot point0.png\n2 drop {untraceable}\n"
+                             f"4 screenshot point1.png\n")
+p = run([brilliant, "--size", "320x320", "--top", "--script", s,
+         "--timings", "drop_point.json"])
+check("point light" in p.stderr, f"the refusal on stderr: {p.stderr.strip()}")
+_, _, q0 = read_png("point0.png")
+_, _, q1 = read_png("point1.png")
+check(mean_abs_diff(q0, q1, 110) == 0.0, "an untraceable drop replaced the scene")
+t, fr = timings("drop_point.json")
+check(t["scene"].endswith("brilliant.gltf") and not fr[2]["retraced"],
+      "an untraceable drop was loaded")
+
 finish()
