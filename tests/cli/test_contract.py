@@ -59,4 +59,21 @@ for cmd in ("info", "trace", "render", "bench"):
     rc, out, _ = run(cmd, "--help")
     check(rc == 0 and "usage" in out, f"{cmd} --help")
 
+# No Vulkan driver at all (the loader is pointed at none): exit 1, one line saying how to
+# get the CPU device.
+saved = {k: os.environ.get(k) for k in ("VK_ICD_FILENAMES", "VK_DRIVER_FILES")}
+for k in saved:
+    os.environ[k] = os.path.join(data, "no-such-icd.json")
+for args in (["render", valid, "-o", os.path.join(os.environ.get("TMPDIR", "/tmp"), "none.png")],
+             ["bench", "render", valid, "--frames", "1"]):
+    rc, _, err = run(*args)
+    lines = err.strip("\n").split("\n") if err.strip() else []
+    check(rc == 1 and len(lines) == 1 and "mesa-vulkan-drivers" in err,
+          f"{' '.join(args[:2])} without a Vulkan driver: exit {rc}, stderr {err[:300]}")
+for k, v in saved.items():
+    if v is None:
+        del os.environ[k]
+    else:
+        os.environ[k] = v
+
 finish()
