@@ -69,7 +69,7 @@ void main()
                               ? sweep_jitter(uvec2(gl_FragCoord.xy), uint(gl_SampleID), pc.samples)
                               : gl_SamplePosition;
             vec2 x = pixel_point(floor(gl_FragCoord.xy) + offset);
-            it = sweep_coverage(x - rec.origin, rec.vertex_count);
+            it = sweep_coverage_tol(x - rec.origin, rec.vertex_count, rec.tolerance);
         }
         rgb = rec.colour_a.rgb * (w.x * it.x + rec.spread.x) +
               rec.colour_b.rgb * (w.y * it.y + rec.spread.y);

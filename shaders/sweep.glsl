@@ -122,12 +122,14 @@ vec4 sweep_edge_poly(vec2 x, uint n, uint i, float tol)
 vec3 sweep_cache_c[SWEEP_CACHED_EDGES];
 vec2 sweep_cache_r[SWEEP_CACHED_EDGES];
 
-// (i0, i1) = (∫_T (1 − t) dt, ∫_T t dt), T = { t in [0, 1] : x in P(t) }.
-vec2 sweep_coverage(vec2 x, uint n)
+// The edges of the sweep shorter than this are skipped by sweep_coverage_tol.
+float sweep_tolerance(uint n) { return SWEEP_COINCIDENT_REL * sweep_extent(n); }
+
+// sweep_coverage with its tolerance, sweep_tolerance(n), made once per sweep by the caller.
+vec2 sweep_coverage_tol(vec2 x, uint n, float tol)
 {
     vec2 s = vec2(0.0);
     if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return s;
-    float tol = SWEEP_COINCIDENT_REL * sweep_extent(n);
     if (!(tol < 3.0e38)) return s;
     // A degenerate edge is cached as the zero function without roots: it never decides.
     bool cached = n <= uint(SWEEP_CACHED_EDGES);
@@ -174,6 +176,9 @@ vec2 sweep_coverage(vec2 x, uint n)
     }
     return s;
 }
+
+// (i0, i1) = (∫_T (1 − t) dt, ∫_T t dt), T = { t in [0, 1] : x in P(t) }.
+vec2 sweep_coverage(vec2 x, uint n) { return sweep_coverage_tol(x, n, sweep_tolerance(n)); }
 
 // (∫_u^v (1 − t) A dt, ∫_u^v t A dt).
 vec2 sweep_moments(vec3 coef, float u, float v)

@@ -276,6 +276,7 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
     g_pa = rec.poly_a = b.plane_first + j * v;
     g_pb = rec.poly_b = g_pa + v;
     g_origin = rec.origin = plane[j > 0u ? g_pa : g_pb];
+    rec.tolerance = sweep_tolerance(v);
     vec4 a = j > 0u ? beams[b.beam_first + j - 1u].colour : vec4(0.0);
     vec4 c = j < last ? beams[b.beam_first + j].colour : vec4(0.0);
     rec.colour_a = vec4(a.rgb, 0.0);
@@ -299,7 +300,8 @@ void main()
     rec.vertex_count = v;
     rec.kind = GPU_SWEEP_HULL;
     rec.hull_first = b.hull_first + j * max(2u * v, 4u);
-    rec.exact = rec.reserved = 0u;
+    rec.exact = 0u;
+    rec.tolerance = 0.0;
     bool flat_polygon = pc.mode == GPU_MODE_DISCRETE || b.sample_count == 1u ||
                 (pc.mode == GPU_MODE_ANALYTIC && v > GPU_SWEEP_MAX_VERTICES);
     if (flat_polygon)

@@ -107,13 +107,17 @@ static int sweep_edge_poly(const double x[2], const double (*pa)[2], const doubl
     return 1;
 }
 
-void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
-                    double *i0, double *i1)
+double sweep_tolerance(const double (*pa)[2], const double (*pb)[2], int n)
+{
+    return SWEEP_COINCIDENT_REL * sweep_extent(pa, pb, n);
+}
+
+void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                        double tol, double *i0, double *i1)
 {
     double s0 = 0.0, s1 = 0.0;
     *i0 = *i1 = 0.0;
     if (n < 3 || n > SWEEP_MAX_VERTICES) return;
-    double tol = SWEEP_COINCIDENT_REL * sweep_extent(pa, pb, n);
     if (!isfinite(tol)) return;
     /* Sweeps of at most SWEEP_CACHED_EDGES vertices form their edge functions and roots at x
      * once for all the passes below (the shader's loops over the cache have a constant trip
@@ -167,6 +171,12 @@ void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)
     }
     *i0 = s0;
     *i1 = s1;
+}
+
+void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                    double *i0, double *i1)
+{
+    sweep_coverage_tol(x, pa, pb, n, sweep_tolerance(pa, pb, n), i0, i1);
 }
 
 /* ∫_u^v (1 − t) A(t) dt and ∫_u^v t A(t) dt, from the antiderivatives of A and t A. */

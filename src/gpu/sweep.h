@@ -93,13 +93,20 @@ int sweep_weights(double phi_a, double phi_b, const double coef[3], double *omeg
  * Σ_i e_i(t) = 2 A(t) for every x. T is cut at the roots in (0, 1) of all edge functions
  * (stable quadratic roots), and each piece is tested at its midpoint. Degenerate edges
  * (SWEEP_COINCIDENT_REL) are skipped. Bounded work: at most 2n + 2 passes over the n edges
- * (R + 2 for R edge roots in (0, 1), typically 2), no arrays, no recursion — the GPU form.
+ * (R + 2 for R edge roots in (0, 1), typically 2), no arrays but a fixed cache of
+ * SWEEP_CACHED_EDGES edges, no recursion — the GPU form.
  * n < 3 or n > SWEEP_MAX_VERTICES, an infinite vertex, or a NaN x gives (0, 0); a NaN vertex
  * gives some finite value; no NaN or Inf comes out for any input.
  * The float twin agrees with this to |Δ| ~1e-6 (99% of points) and ~1e-5 (worst, near an
  * edge's tangency to x), measured by tests/sweep/test_sweep_glsl.c on float-rounded inputs. */
 void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
                     double *i0, double *i1);
+/* The length below which an edge counts as degenerate: SWEEP_COINCIDENT_REL · sweep_extent. */
+double sweep_tolerance(const double (*pa)[2], const double (*pb)[2], int n);
+/* sweep_coverage with tol = sweep_tolerance(pa, pb, n) made by the caller, once per sweep
+ * (the GPU's compute pass stores it in the draw record). */
+void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                        double tol, double *i0, double *i1);
 
 /* The reference for tests: the midpoint rule over t with `steps` samples, each a
  * point-in-polygon test (sweep_point_in_polygon) of x against P(t). Error ≤ (number of
