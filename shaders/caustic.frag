@@ -12,6 +12,11 @@
 
 layout(location = 0) flat in uint v_record;
 layout(location = 1) flat in float v_t;
+layout(location = 2) flat in vec4 v_colour_a;
+layout(location = 3) flat in vec4 v_colour_b;
+layout(location = 4) flat in vec4 v_origin_spread;
+layout(location = 5) flat in uvec4 v_polygons;
+layout(location = 6) flat in float v_tolerance;
 layout(location = 0) out vec4 out_colour;
 
 uint g_pa, g_pb;
@@ -52,9 +57,26 @@ void main()
 #else
 // Records shaded per sample: analytic sweeps (jittered where their hull is grown), splats,
 // and flat polygons too many-sided for exact coverage.
+// The fields of the record that this shader reads, from the vertex shader.
+gpu_sweep record_from_inputs()
+{
+    gpu_sweep rec;
+    rec.colour_a = v_colour_a;
+    rec.colour_b = v_colour_b;
+    rec.origin = v_origin_spread.xy;
+    rec.spread = v_origin_spread.zw;
+    rec.poly_a = v_polygons.x;
+    rec.poly_b = v_polygons.y;
+    rec.vertex_count = v_polygons.z;
+    rec.kind = v_polygons.w;
+    rec.hull_first = rec.hull_count = rec.exact = 0u;
+    rec.tolerance = v_tolerance;
+    return rec;
+}
+
 void main()
 {
-    gpu_sweep rec = sweeps[v_record];
+    gpu_sweep rec = record_from_inputs();
     vec3 rgb;
     if (rec.kind == GPU_SWEEP_POLY) {
         rgb = rec.colour_a.rgb * (rec.colour_a.w * (1.0 - v_t)) +

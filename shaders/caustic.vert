@@ -9,6 +9,13 @@
 
 layout(location = 0) flat out uint v_record;
 layout(location = 1) flat out float v_t;
+// The record's fields the per-sample fragment shader needs, loaded here once per vertex
+// instead of once per sample.
+layout(location = 2) flat out vec4 v_colour_a;
+layout(location = 3) flat out vec4 v_colour_b;
+layout(location = 4) flat out vec4 v_origin_spread;
+layout(location = 5) flat out uvec4 v_polygons; // poly_a, poly_b, vertex_count, kind
+layout(location = 6) flat out float v_tolerance;
 
 // Offset of hull vertex i that grows the convex, counter-clockwise hull by GPU_DILATE_PIXELS
 // pixels on every side: along the mitre of its two edges' outward normals (the mitre polygon
@@ -66,5 +73,10 @@ void main()
     }
     v_record = record;
     v_t = t;
+    v_colour_a = rec.colour_a;
+    v_colour_b = rec.colour_b;
+    v_origin_spread = vec4(rec.origin, rec.spread);
+    v_polygons = uvec4(rec.poly_a, rec.poly_b, rec.vertex_count, rec.kind);
+    v_tolerance = rec.tolerance;
     gl_Position = plane_to_clip(p);
 }
