@@ -168,6 +168,8 @@ static bool build_neighbours(trace_tracer *tr)
     int cap_q = s->stamp_capacity; /* stamp and queue grow together */
     if (!trace_grow((void **)&s->neighbour, &s->neighbour_capacity, slots, sizeof *s->neighbour) ||
         !trace_grow((void **)&s->edge_out, &s->edge_out_capacity, slots, sizeof *s->edge_out) ||
+        !trace_grow((void **)&s->edge_offset, &s->edge_offset_capacity, slots,
+                    sizeof *s->edge_offset) ||
         !trace_grow((void **)&s->edges, &s->edge_capacity, edges, sizeof *s->edges) ||
         !trace_grow((void **)&s->stamp, &s->stamp_capacity, p->face_count, sizeof *s->stamp) ||
         !trace_grow((void **)&s->queue, &cap_q, s->stamp_capacity, sizeof *s->queue))
@@ -181,6 +183,7 @@ static bool build_neighbours(trace_tracer *tr)
             s->neighbour[slot] = -1;
             s->edge_out[slot] = vec3_normalize(
                 vec3_cross(vec3_sub(s->local[b], s->local[a]), p->face_planes[f].normal));
+            s->edge_offset[slot] = vec3_dot(s->edge_out[slot], s->local[a]);
         }
     qsort(s->edges, (size_t)n, sizeof *s->edges, compare_edges);
     for (int i = 0; i + 1 < n; i++) {

@@ -63,6 +63,15 @@ optics_stokes trace_stokes_turn(optics_stokes in, double c, double s)
         {in.s[0], c2 * in.s[1] + s2 * in.s[2], -s2 * in.s[1] + c2 * in.s[2], in.s[3]}};
 }
 
+/* The Stokes vector scaled to S0 = 1 (unpolarised when it carries nothing). */
+static optics_stokes normalized_stokes(optics_stokes v)
+{
+    if (!(v.s[0] > 0.0))
+        return optics_stokes_unpolarized(1.0);
+    double inv = 1.0 / v.s[0];
+    return (optics_stokes){{1.0, v.s[1] * inv, v.s[2] * inv, v.s[3] * inv}};
+}
+
 /* Splits flux at an interface with unit normal `normal` (either side), travelling along d.
  * The Stokes vector is first turned into the interface's frame s = normal × d; at normal
  * incidence every frame is one, so the beam's own is kept (no 0/0). */
@@ -92,10 +101,8 @@ static split fresnel_split(const trace_tracer *tr, double flux, optics_stokes po
     double r = f.tir ? 1.0 : fmin(fmax(sr.s[0], 0.0), 1.0);
     out.flux_r = flux * r;
     out.flux_t = f.tir ? 0.0 : flux - out.flux_r;
-    for (int i = 0; i < 4; i++) {
-        out.pol_r.s[i] = sr.s[0] > 0.0 ? sr.s[i] / sr.s[0] : (i == 0);
-        out.pol_t.s[i] = st.s[0] > 0.0 ? st.s[i] / st.s[0] : (i == 0);
-    }
+    out.pol_r = normalized_stokes(sr);
+    out.pol_t = normalized_stokes(st);
     return out;
 }
 
@@ -496,18 +503,17 @@ static int exit_face(const trace_tracer *tr, vec3 c, vec3 d, int skip)
 static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int steps)
 {
     const scene_polyhedron *p = tr->poly;
-    const vec3 *v = tr->s->local;
     double tol = 1e-9 * tr->scale;
     for (int step = 0; step < steps; step++) {
         vec3 n = p->face_planes[g].normal;
         double den = vec3_dot(n, d);
         vec3 x = den > 0.0 ? vec3_madd(c, d, (tr->s->plane_d[g] - vec3_dot(n, c)) / den) : c;
-        const int *idx = p->face_vertices + p->face_first[g];
         const vec3 *outs = tr->s->edge_out + p->face_first[g];
+        const double *offsets = tr->s->edge_offset + p->face_first[g];
         int k = p->face_vertex_count[g], best = -1;
         double best_s = den > 0.0 ? tol : -INFINITY;
         for (int j = 0; j < k; j++) {
-            double s = den > 0.0 ? vec3_dot(vec3_sub(x, v[idx[j]]), outs[j]) : vec3_dot(outs[j], d);
+            double s = den > 0.0 ? vec3_dot(x, outs[j]) - offsets[j] : vec3_dot(outs[j], d);
             if (s > best_s)
                 best_s = s, best = j;
         }
@@ -552,7 +558,6 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     int first_piece = s->piece_count;
     const trace_pt2 *p = s->pts + lv->p_first;
     bounds2(p, lv->m, lv->lo, lv->hi);
-    lv->area = trace_polygon_area(p, lv->m);
     vec3 c = {0, 0, 0};
     const trace_vtx *v = s->vtx + lv->b->vfirst;
     for (int i = 0; i < lv->m; i++)
@@ -600,8 +605,18 @@ static void propagate(trace_tracer *tr, const inner_beam *b)
     tr->s->stamp_now++; /* new marks for the projected vertices and the flood fill */
     beam_cross_section(tr, b, e1, e2, s->pts + pt_base);
     s->pt_count += b->vcount;
-    double whole = trace_polygon_transmitted(s->pts + pt_base, b->vcount, tr->kappa, NULL);
-    level lv = {.b = b, .e1 = e1, .e2 = e2, .p_first = pt_base, .m = b->vcount, .whole = whole};
+    /* Without absorption the integral is the area, as for the pieces (piece_integrals). */
+    double area = trace_polygon_area(s->pts + pt_base, b->vcount);
+    double whole = tr->kappa > 0.0
+                       ? trace_polygon_transmitted(s->pts + pt_base, b->vcount, tr->kappa, NULL)
+                       : area;
+    level lv = {.b = b,
+                .e1 = e1,
+                .e2 = e2,
+                .p_first = pt_base,
+                .m = b->vcount,
+                .area = area,
+                .whole = whole};
     int count = cut_pieces(tr, &lv);
     /* Shares of the parent's flux: exact coverage gives covered == whole; rounding (or a
      * coverage gap) is resolved towards handing on no more than the parent had. */

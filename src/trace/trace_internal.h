@@ -56,8 +56,13 @@ static inline double trace_sum_value(const trace_sum *s)
 }
 
 /* Grows *p (elements of `size` bytes, capacity *cap) to hold at least `need`; false when out
- * of memory or the count would overflow an int. */
-bool trace_grow(void **p, int *cap, long need, size_t size);
+ * of memory or the count would overflow an int. The check is inline: the hot loop calls it
+ * for every beam, and it almost never has to grow. */
+bool trace_grow_slow(void **p, int *cap, long need, size_t size);
+static inline bool trace_grow(void **p, int *cap, long need, size_t size)
+{
+    return need <= *cap || trace_grow_slow(p, cap, need, size);
+}
 
 /* ---- geometry (trace_geom.c) ---------------------------------------------------------- */
 
@@ -115,6 +120,8 @@ typedef struct trace_scratch {
     int neighbour_capacity;
     vec3 *edge_out; /* per face-vertex slot: unit vector in the face's plane, out of that edge */
     int edge_out_capacity;
+    double *edge_offset; /* per slot: edge_out · the edge's first vertex */
+    int edge_offset_capacity;
     trace_edge *edges; /* for building neighbour */
     int edge_capacity;
     int32_t *stamp, *queue; /* per face: flood-fill marks and queue */

@@ -5,7 +5,7 @@
 
 #include "trace/trace_internal.h"
 
-bool trace_grow(void **p, int *cap, long need, size_t size)
+bool trace_grow_slow(void **p, int *cap, long need, size_t size)
 {
     if (need <= *cap)
         return true;
@@ -31,6 +31,7 @@ static void scratch_free(trace_scratch *s)
     free(s->face_centre);
     free(s->neighbour);
     free(s->edge_out);
+    free(s->edge_offset);
     free(s->edges);
     free(s->stamp);
     free(s->vstamp);
