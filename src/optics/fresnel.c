@@ -96,48 +96,54 @@ double optics_fresnel_unpolarized(double cos_i, double n1, double n2)
     return 0.5 * (f.r_s + f.r_p);
 }
 
-/* Mueller matrix of the Jones matrix diag(a, b) with |a|² = ps, |b|² = pp and
- * arg a − arg b = δ (given as cos δ, sin δ), in the Stokes convention above. */
-static optics_mueller mueller_diagonal(double ps, double pp, double cos_d, double sin_d)
+/* The four distinct entries of the Mueller matrix of the Jones matrix diag(a, b) with
+ * |a|² = ps, |b|² = pp and arg a − arg b = δ (given as cos δ, sin δ), in the Stokes convention
+ * above: (S0, S1) mix by the sum and difference, (S2, S3) turn by δ scaled by |a||b|. */
+typedef struct diagonal_terms {
+    double sum, diff, c, s;
+} diagonal_terms;
+
+static diagonal_terms diagonal(double ps, double pp, double cos_d, double sin_d)
 {
-    double g = sqrt(ps * pp), c = g * cos_d, s = g * sin_d;
-    double sum = 0.5 * (ps + pp), diff = 0.5 * (ps - pp);
+    double g = sqrt(ps * pp);
+    return (diagonal_terms){0.5 * (ps + pp), 0.5 * (ps - pp), g * cos_d, g * sin_d};
+}
+
+static optics_mueller mueller_diagonal(diagonal_terms t)
+{
     return (optics_mueller){{
-        {sum, diff, 0.0, 0.0},
-        {diff, sum, 0.0, 0.0},
-        {0.0, 0.0, c, s},
-        {0.0, 0.0, -s, c},
+        {t.sum, t.diff, 0.0, 0.0},
+        {t.diff, t.sum, 0.0, 0.0},
+        {0.0, 0.0, t.c, t.s},
+        {0.0, 0.0, -t.s, t.c},
     }};
 }
 
 optics_mueller optics_mueller_reflect(const optics_fresnel *f)
 {
-    return mueller_diagonal(f->r_s, f->r_p, f->cos_ret, f->sin_ret);
+    return mueller_diagonal(diagonal(f->r_s, f->r_p, f->cos_ret, f->sin_ret));
 }
 
 /* Transmitted amplitudes t_s, t_p are real and positive: no retardance. The power factors
  * are T = 1 − R, the flux the beam carries (its cross-section change is geometric). */
 optics_mueller optics_mueller_transmit(const optics_fresnel *f)
 {
-    return mueller_diagonal(f->t_s, f->t_p, 1.0, 0.0);
+    return mueller_diagonal(diagonal(f->t_s, f->t_p, 1.0, 0.0));
 }
 
-/* The product with the block-diagonal matrix of mueller_diagonal, written out. */
-static optics_stokes diagonal_apply(double ps, double pp, double cos_d, double sin_d,
-                                    optics_stokes in)
+/* The product with mueller_diagonal(t), written out. */
+static optics_stokes diagonal_apply(diagonal_terms t, optics_stokes in)
 {
-    double g = sqrt(ps * pp), c = g * cos_d, s = g * sin_d;
-    double sum = 0.5 * (ps + pp), diff = 0.5 * (ps - pp);
     const double *v = in.s;
-    return (optics_stokes){{sum * v[0] + diff * v[1], diff * v[0] + sum * v[1],
-                            c * v[2] + s * v[3], -s * v[2] + c * v[3]}};
+    return (optics_stokes){{t.sum * v[0] + t.diff * v[1], t.diff * v[0] + t.sum * v[1],
+                            t.c * v[2] + t.s * v[3], -t.s * v[2] + t.c * v[3]}};
 }
 
 void optics_fresnel_stokes(const optics_fresnel *f, optics_stokes in, optics_stokes *reflected,
                            optics_stokes *transmitted)
 {
-    *reflected = diagonal_apply(f->r_s, f->r_p, f->cos_ret, f->sin_ret, in);
-    *transmitted = diagonal_apply(f->t_s, f->t_p, 1.0, 0.0, in);
+    *reflected = diagonal_apply(diagonal(f->r_s, f->r_p, f->cos_ret, f->sin_ret), in);
+    *transmitted = diagonal_apply(diagonal(f->t_s, f->t_p, 1.0, 0.0), in);
 }
 
 optics_stokes optics_mueller_apply(const optics_mueller *m, optics_stokes s)
