@@ -116,6 +116,16 @@ vec4 sweep_edge_poly(vec2 x, uint n, uint i, float tol)
     return vec4(c, 1.0);
 }
 
+// One edge in one pass of sweep_coverage: its sign at mid, and its next root after t1.
+void sweep_test_edge(vec3 c, vec2 r, float mid, float t1, inout bool pos, inout bool neg,
+                     inout float next)
+{
+    float e = (c.z * mid + c.y) * mid + c.x;
+    pos = pos || e > 0.0;
+    neg = neg || e < 0.0;
+    next = min(next, sweep_root_after(r, t1));
+}
+
 // Sweeps of at most this many vertices keep their edge functions and roots at x for all the
 // passes of sweep_coverage, instead of forming them again in each (the twin has the same).
 #define SWEEP_CACHED_EDGES 8
@@ -147,22 +157,12 @@ vec2 sweep_coverage_tol(vec2 x, uint n, float tol)
         float mid = 0.5 * (t0 + t1), next = 1.0;
         bool pos = false, neg = false;
         if (cached) {
-            for (uint i = 0u; i < uint(SWEEP_CACHED_EDGES); i++) {
-                vec3 c = sweep_cache_c[i];
-                float e = (c.z * mid + c.y) * mid + c.x;
-                pos = pos || e > 0.0;
-                neg = neg || e < 0.0;
-                next = min(next, sweep_root_after(sweep_cache_r[i], t1));
-            }
+            for (uint i = 0u; i < uint(SWEEP_CACHED_EDGES); i++)
+                sweep_test_edge(sweep_cache_c[i], sweep_cache_r[i], mid, t1, pos, neg, next);
         } else {
             for (uint i = 0u; i < n; i++) {
                 vec4 p = sweep_edge_poly(x, n, i, tol);
-                if (p.w == 0.0) continue;
-                vec3 c = p.xyz;
-                float e = (c.z * mid + c.y) * mid + c.x;
-                pos = pos || e > 0.0;
-                neg = neg || e < 0.0;
-                next = min(next, sweep_next_root(c, t1));
+                if (p.w != 0.0) sweep_test_edge(p.xyz, sweep_roots(p.xyz), mid, t1, pos, neg, next);
             }
         }
         if (pos != neg && t1 > t0) {

@@ -112,6 +112,16 @@ double sweep_tolerance(const double (*pa)[2], const double (*pb)[2], int n)
     return SWEEP_COINCIDENT_REL * sweep_extent(pa, pb, n);
 }
 
+/* One edge in one pass of sweep_coverage_tol: its sign at mid, and its next root after t1. */
+static void sweep_test_edge(const double c[3], const double r[2], double mid, double t1, int *pos,
+                            int *neg, double *next)
+{
+    double e = (c[2] * mid + c[1]) * mid + c[0];
+    *pos |= e > 0.0;
+    *neg |= e < 0.0;
+    *next = min2(*next, sweep_root_after(r, t1));
+}
+
 void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
                         double tol, double *i0, double *i1)
 {
@@ -142,21 +152,14 @@ void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (
         double mid = 0.5 * (t0 + t1), next = 1.0;
         int pos = 0, neg = 0;
         if (cached) {
-            for (int i = 0; i < SWEEP_CACHED_EDGES; i++) {
-                const double *c = cache_c[i];
-                double e = (c[2] * mid + c[1]) * mid + c[0];
-                pos |= e > 0.0;
-                neg |= e < 0.0;
-                next = min2(next, sweep_root_after(cache_r[i], t1));
-            }
+            for (int i = 0; i < SWEEP_CACHED_EDGES; i++)
+                sweep_test_edge(cache_c[i], cache_r[i], mid, t1, &pos, &neg, &next);
         } else {
             for (int i = 0; i < n; i++) {
-                double c[3];
+                double c[3], r[2];
                 if (!sweep_edge_poly(x, pa, pb, n, i, tol, c)) continue;
-                double e = (c[2] * mid + c[1]) * mid + c[0];
-                pos |= e > 0.0;
-                neg |= e < 0.0;
-                next = min2(next, sweep_next_root(c, t1));
+                sweep_roots(c, r);
+                sweep_test_edge(c, r, mid, t1, &pos, &neg, &next);
             }
         }
         if (pos != neg && t1 > t0) {
