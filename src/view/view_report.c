@@ -42,11 +42,13 @@ const char *view_mode_name(gpu_integrate mode)
 void view_overlay(view_app *app)
 {
     const view_settings *s = &app->set;
-    char line[1400];
+    char line[1400], gpu[32] = "-"; /* "-" until a frame in flight has been timed */
+    if (app->view_gpu_ms > 0.0)
+        snprintf(gpu, sizeof gpu, "%.1f", app->view_gpu_ms);
     snprintf(line, sizeof line,
-             "fps %.1f  trace %.1f ms  GPU %.1f ms (caustic %.1f ms)  beams on plane %ld  N %d  %s\n"
+             "fps %.1f  trace %.1f ms  GPU %s ms (caustic %.1f ms)  beams on plane %ld  N %d  %s\n"
              "depth %d  dispersion x%.2f  polarisation %s  EV %+.1f  H: help",
-             app->fps, app->world.trace_ms, app->view_gpu_ms, app->plane_stats.gpu_ms,
+             app->fps, app->world.trace_ms, gpu, app->plane_stats.gpu_ms,
              app->world.trace_ok ? app->world.trace.stats.beams : 0L,
              app->world.has_samples ? app->world.samples.count : s->wavelengths,
              view_mode_name(s->integrate), s->depth, s->dispersion_scale,
