@@ -112,6 +112,9 @@ static cx_status check_desc(const trace_desc *desc, cx_diag *d)
                          TRACE_MAX_DEPTH);
     if (!isfinite(desc->min_flux) || desc->max_beams < 0)
         return diag_fail(d, CX_INPUT, "trace: bad min_flux or max_beams");
+    if (desc->threads < 0 || desc->threads > TRACE_MAX_THREADS)
+        return diag_fail(d, CX_INPUT, "trace: threads %d is outside [0, %d]", desc->threads,
+                         TRACE_MAX_THREADS);
     scene_light fallback;
     const scene_light *l = traced_light(desc->scene, &fallback);
     if (l->type != SCENE_LIGHT_DIRECTIONAL)
@@ -246,28 +249,34 @@ static double face_flux(const trace_desc *desc, int c, int f, int k, vec3 light,
     return e * desc->samples->luminance[k] * face_area(p, f) * -cos_l;
 }
 
-static void trace_caster(trace_tracer *tr, int c, vec3 light, double e)
+void trace_caster(trace_tracer *tr, int c, vec3 light, double e)
 {
     const trace_desc *desc = tr->desc;
     optics_ior_model m = caster_ior(desc, c);
     if (!setup_caster(tr, c))
         return;
-    for (int k = 0; k < desc->samples->count && tr->status == CX_OK; k++) {
-        double lambda = desc->samples->lambda_nm[k];
-        tr->sample = k;
-        tr->n_in = optics_ior(&m, lambda);
-        tr->kappa = attenuation_kappa(&desc->scene->casters[c].material, lambda);
-        for (int f = 0; f < tr->poly->face_count && tr->status == CX_OK; f++) {
-            double flux = face_flux(desc, c, f, k, light, e);
-            if (flux > 0.0) {
-                trace_sum_add(&tr->incident, flux);
-                trace_enter_face(tr, f, light, flux);
-            }
+    /* The (sample, face) pairs in the order of the run on one thread; part `part` of `parts`
+     * takes its contiguous share of them. */
+    int faces = tr->poly->face_count;
+    long pairs = (long)desc->samples->count * faces;
+    long first = pairs * tr->part / tr->parts, end = pairs * (tr->part + 1) / tr->parts;
+    for (long u = first; u < end && tr->status == CX_OK; u++) {
+        int k = (int)(u / faces), f = (int)(u % faces);
+        if (u == first || f == 0) {
+            double lambda = desc->samples->lambda_nm[k];
+            tr->sample = k;
+            tr->n_in = optics_ior(&m, lambda);
+            tr->kappa = attenuation_kappa(&desc->scene->casters[c].material, lambda);
+        }
+        double flux = face_flux(desc, c, f, k, light, e);
+        if (flux > 0.0) {
+            trace_sum_add(&tr->incident, flux);
+            trace_enter_face(tr, f, light, flux);
         }
     }
 }
 
-static void reset_result(trace_result *r)
+void trace_reset_result(trace_result *r)
 {
     r->beam_count = r->vertex_count = r->event_count = 0;
     r->batch_count = r->batch_vertex_count = 0;
@@ -296,7 +305,12 @@ static long default_max_beams(void)
 static void init_tracer(trace_tracer *tr, const trace_desc *desc, trace_result *r, vec3 light,
                         double e)
 {
-    *tr = (trace_tracer){.desc = desc, .r = r, .s = r->scratch, .st = &r->stats, .status = CX_OK};
+    *tr = (trace_tracer){.desc = desc,
+                         .r = r,
+                         .s = r->scratch,
+                         .st = &r->stats,
+                         .parts = 1,
+                         .status = CX_OK};
     tr->depth = desc->depth > 0 ? desc->depth : TRACE_DEFAULT_DEPTH;
     tr->max_beams = desc->max_beams > 0 ? desc->max_beams : default_max_beams();
     tr->polarized = !desc->polarization_off;
@@ -352,7 +366,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
         return d->status;
     if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
         return diag_fail(d, CX_RUNTIME, "trace: out of memory");
-    reset_result(r);
+    trace_reset_result(r);
     scene_light fallback;
     const scene_light *l = traced_light(desc->scene, &fallback);
     vec3 light = vec3_normalize(l->direction);
@@ -362,8 +376,15 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     if (!trace_grow((void **)&r->scratch->path, &r->scratch->path_capacity, tr.depth + 2L,
                     sizeof *r->scratch->path))
         return diag_fail(d, CX_RUNTIME, "trace: out of memory");
-    for (int c = 0; c < desc->scene->caster_count && tr.status == CX_OK; c++)
-        trace_caster(&tr, c, light, e);
+    int threads = desc->threads;
+    if (threads <= 1 || !trace_parallel(&tr, threads, light, e)) {
+        if (threads > 1 && tr.status == CX_OK) { /* the budget was spent: redo in order */
+            trace_reset_result(r);
+            init_tracer(&tr, desc, r, light, e);
+        }
+        for (int c = 0; c < desc->scene->caster_count && tr.status == CX_OK; c++)
+            trace_caster(&tr, c, light, e);
+    }
     if (tr.status != CX_OK)
         return diag_fail(d, tr.status, "trace: out of memory after %d beams", r->beam_count);
     finish_stats(&tr);

@@ -33,6 +33,7 @@
 #define TRACE_DEFAULT_MIN_FLUX 1e-6
 #define TRACE_DEFAULT_MAX_BEAMS 1000000L /* about 1 GB of results at most */
 #define TRACE_MAX_DEPTH 1000
+#define TRACE_MAX_THREADS 64
 
 typedef struct trace_desc {
     const scene *scene;
@@ -50,6 +51,10 @@ typedef struct trace_desc {
     bool plane_only;               /* true: exit beams that miss the plane are counted (in
                                       exit_flux and missed_plane) but not kept, nor batched:
                                       all a render needs */
+    int threads;                   /* 0 or 1: trace on the calling thread; more: each
+                                      caster's (sample, lit face) pairs are split over that
+                                      many threads. The beams and batches are the same; the
+                                      energy totals agree to rounding */
 } trace_desc;
 
 /* One event of a path: the face and what happened there. */
@@ -128,6 +133,9 @@ typedef struct trace_result {
     struct trace_scratch *scratch; /* reused between runs */
 } trace_result;
 
+/* The processors online, within [1, TRACE_MAX_THREADS]: a trace_desc.threads for callers
+ * that want the whole machine. */
+int trace_cpu_count(void);
 /* Traces every caster (convex, closed) under the scene's light (directional only: point and
  * spot lights fail with CX_INPUT). Casters are traced independently of each other. */
 cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d);

@@ -159,6 +159,9 @@ typedef struct trace_scratch {
     int merged_capacity;
     int32_t *match;
     int match_capacity;
+    /* the parallel run (trace_parallel.c): one result per worker thread, kept between runs */
+    trace_result *workers;
+    int worker_count;
 } trace_scratch;
 
 /* ---- the run (trace.c) and the beams (trace_beam.c) ----------------------------------- */
@@ -171,6 +174,7 @@ typedef struct trace_tracer {
     const scene_polyhedron *poly;
     vec3 origin; /* caster centre: geometry is done relative to it */
     int caster, sample, depth, max_face_vertices;
+    int part, parts; /* this tracer's share of each caster's (sample, face) pairs */
     double n_in;     /* refractive index inside, at this sample */
     double kappa;    /* attenuation coefficient at this sample, per world unit */
     double flux_min; /* absolute cut-off */
@@ -193,5 +197,18 @@ static inline bool trace_out_of_memory(trace_tracer *tr)
 /* Lit face f of the current caster receives `flux`: its external reflection leaves, the
  * refracted beam is traced through the caster. */
 void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux);
+/* Traces caster c for the tracer's samples (trace.c); e is the light's luminous irradiance. */
+void trace_caster(trace_tracer *tr, int c, vec3 light, double e);
+/* Empties a result for a new run, keeping its storage (trace.c). */
+void trace_reset_result(trace_result *r);
+
+/* ---- the parallel run (trace_parallel.c) ------------------------------------------------ */
+
+/* Traces every caster with its (sample, lit face) pairs split into `threads` contiguous
+ * ranges, one worker each, and merges their beams into tr's result in the order the
+ * single-threaded run makes (caster, sample, face), their sums and counts into tr. False when the run must be redone on
+ * one thread: a worker spent the beam budget, whose cut depends on the order of the whole run
+ * (tr's result is then partly filled; tr->status says whether memory ran out). */
+bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e);
 
 #endif

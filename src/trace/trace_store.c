@@ -26,6 +26,9 @@ static void scratch_free(trace_scratch *s)
 {
     if (!s)
         return;
+    for (int k = 0; k < s->worker_count; k++)
+        trace_result_free(&s->workers[k]);
+    free(s->workers);
     free(s->pieces);
     free(s->plane_d);
     free(s->face_centre);

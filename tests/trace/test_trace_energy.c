@@ -227,6 +227,25 @@ static bool same_batch(const trace_batch *a, const trace_batch *b)
            a->beam_first == b->beam_first && a->blend_convex == b->blend_convex;
 }
 
+/* True when a and b hold the same beams, polygons, paths and batches, bit for bit. */
+static bool same_result(const trace_result *a, const trace_result *b)
+{
+    if (a->beam_count != b->beam_count || a->batch_count != b->batch_count ||
+        a->vertex_count != b->vertex_count || a->event_count != b->event_count ||
+        a->batch_vertex_count != b->batch_vertex_count)
+        return false;
+    int diff = 0;
+    for (int i = 0; i < a->beam_count; i++)
+        diff += !same_beam(&a->beams[i], &b->beams[i]);
+    for (int i = 0; i < a->batch_count; i++)
+        diff += !same_batch(&a->batches[i], &b->batches[i]);
+    return diff == 0 &&
+           memcmp(a->vertices, b->vertices, sizeof *a->vertices * (size_t)a->vertex_count) == 0 &&
+           memcmp(a->events, b->events, sizeof *a->events * (size_t)a->event_count) == 0 &&
+           memcmp(a->batch_vertices, b->batch_vertices,
+                  sizeof *a->batch_vertices * (size_t)a->batch_vertex_count) == 0;
+}
+
 /* trace_run twice on the same result gives the same output (storage is reused). */
 static void repeatable(void)
 {
@@ -242,22 +261,9 @@ static void repeatable(void)
     CHECK(trace_run(&desc, &a, &d) == CX_OK);
     CHECK(trace_run(&desc, &b, &d) == CX_OK);
     CHECK(trace_run(&desc, &b, &d) == CX_OK);
-    CHECK(a.beam_count == b.beam_count && a.batch_count == b.batch_count);
     CHECK(a.beam_count > 0 && a.batch_count > 0);
-    if (a.beam_count == b.beam_count && a.batch_count == b.batch_count) {
-        int diff = 0;
-        for (int i = 0; i < a.beam_count; i++)
-            diff += !same_beam(&a.beams[i], &b.beams[i]);
-        for (int i = 0; i < a.batch_count; i++)
-            diff += !same_batch(&a.batches[i], &b.batches[i]);
-        CHECK(diff == 0);
-        CHECK(memcmp(a.vertices, b.vertices, sizeof *a.vertices * (size_t)a.vertex_count) == 0);
-        CHECK(memcmp(a.events, b.events, sizeof *a.events * (size_t)a.event_count) == 0);
-        CHECK(a.batch_vertex_count == b.batch_vertex_count &&
-              memcmp(a.batch_vertices, b.batch_vertices,
-                     sizeof *a.batch_vertices * (size_t)a.batch_vertex_count) == 0);
-        CHECK(a.stats.exit_flux == b.stats.exit_flux && a.stats.cutoff_flux == b.stats.cutoff_flux);
-    }
+    CHECK(same_result(&a, &b));
+    CHECK(a.stats.exit_flux == b.stats.exit_flux && a.stats.cutoff_flux == b.stats.cutoff_flux);
     /* the budget cuts, and says so, and the balance still closes */
     desc.max_beams = 10;
     CHECK(trace_run(&desc, &b, &d) == CX_OK);
@@ -266,6 +272,63 @@ static void repeatable(void)
     trace_result_free(&b);
     fixture_free(&f);
     fixture_free_poly(&p);
+}
+
+static bool close_flux(double a, double b, double scale)
+{
+    return fabs(a - b) <= 1e-14 * scale;
+}
+
+/* The samples split over threads: the same beams, batches and counts as on one thread, the
+ * energy totals to rounding; two casters, so the merge must keep the caster-major order. */
+static void threads_match(void)
+{
+    scene_polyhedron p, q;
+    random_hull(&p, 16, 1.0, vec3_make(0, 0, 0));
+    random_hull(&q, 12, 0.7, vec3_make(3, 0.5, -1));
+    fixture f;
+    fixture_init(&f, &p, 2.42, vec3_make(0.3, -1, 0.1), vec3_make(0, 1, 0), -2.0);
+    fixture_samples(&f, 7, NULL);
+    scene_caster two[2] = {f.caster, f.caster};
+    two[1].poly = q;
+    f.scene.casters = two;
+    f.scene.caster_count = 2;
+    optics_ior_model m[2] = {optics_make_khr_ior(2.42, 0.36), optics_make_khr_ior(1.7, 0.2)};
+    trace_desc desc = {.scene = &f.scene, .samples = &f.samples, .ior = m};
+    trace_result one = {0}, many = {0};
+    cx_diag d = {0};
+    CHECK(trace_run(&desc, &one, &d) == CX_OK);
+    CHECK(one.beam_count > 100);
+    const int counts[] = {2, 3, 7, TRACE_MAX_THREADS};
+    for (size_t k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+        desc.threads = counts[k];
+        CHECK(trace_run(&desc, &many, &d) == CX_OK);
+        CHECK(same_result(&one, &many));
+        const trace_stats *a = &one.stats, *b = &many.stats;
+        CHECK(a->cut_by_depth == b->cut_by_depth && a->cut_by_flux == b->cut_by_flux &&
+              a->missed_plane == b->missed_plane && a->cut_by_sliver == b->cut_by_sliver &&
+              a->beams == b->beams && a->batches == b->batches);
+        double e = a->incident_flux;
+        CHECK(close_flux(a->incident_flux, b->incident_flux, e) &&
+              close_flux(a->exit_flux, b->exit_flux, e) &&
+              close_flux(a->plane_flux, b->plane_flux, e) &&
+              close_flux(a->cutoff_flux, b->cutoff_flux, e) && b->energy_error <= 1e-13);
+    }
+    /* a budget the workers spend: the run is redone in order, so it cuts as on one thread */
+    desc.threads = 1;
+    desc.max_beams = one.beam_count / 2;
+    CHECK(trace_run(&desc, &one, &d) == CX_OK);
+    desc.threads = 3;
+    CHECK(trace_run(&desc, &many, &d) == CX_OK);
+    CHECK(one.stats.cut_by_budget > 0 && same_result(&one, &many) &&
+          one.stats.cutoff_flux == many.stats.cutoff_flux);
+    desc.threads = TRACE_MAX_THREADS + 1;
+    CHECK(trace_run(&desc, &many, &d) == CX_INPUT);
+    trace_result_free(&one);
+    trace_result_free(&many);
+    fixture_free(&f);
+    fixture_free_poly(&p);
+    fixture_free_poly(&q);
 }
 
 static void refusals(void)
@@ -350,6 +413,7 @@ int main(int argc, char **argv)
 {
     shapes();
     repeatable();
+    threads_match();
     refusals();
     if (argc > 1)
         models(argv[1]);

@@ -1,0 +1,180 @@
+/* The parallel run: each caster's (sample, face) pairs split over worker threads, each with a
+ * result and scratch of its own, merged afterwards in the single-threaded run's order (caster,
+ * sample, face), so the beams, paths and batches are the same as on one thread. Splitting
+ * pairs rather than samples keeps two threads busy on three samples. */
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "trace/trace_internal.h"
+
+typedef struct worker {
+    trace_tracer tr;
+    vec3 light;
+    double e;
+    int *caster_end; /* the worker's beam count after each caster */
+    pthread_t id;
+} worker;
+
+static void *work(void *arg)
+{
+    worker *w = arg;
+    for (int c = 0; c < w->tr.desc->scene->caster_count && w->tr.status == CX_OK; c++) {
+        trace_caster(&w->tr, c, w->light, w->e);
+        w->caster_end[c] = w->tr.r->beam_count;
+    }
+    return NULL;
+}
+
+/* Worker k's tracer: tr's settings, its own result, part k of `parts`. */
+static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int k, int parts)
+{
+    if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
+        return false;
+    trace_reset_result(r);
+    trace_scratch *s = r->scratch;
+    if (!trace_grow((void **)&s->path, &s->path_capacity, tr->depth + 2L, sizeof *s->path))
+        return false;
+    w->tr = *tr;
+    w->tr.r = r, w->tr.s = s, w->tr.st = &r->stats;
+    w->tr.part = k, w->tr.parts = parts;
+    w->tr.incident = w->tr.exit = w->tr.on_plane = w->tr.absorbed = w->tr.cutoff =
+        (trace_sum){0};
+    return true;
+}
+
+static void add_sum(trace_sum *to, const trace_sum *from)
+{
+    trace_sum_add(to, from->sum);
+    trace_sum_add(to, from->comp);
+}
+
+static void add_counts(trace_tracer *tr, const trace_tracer *w)
+{
+    add_sum(&tr->incident, &w->incident);
+    add_sum(&tr->exit, &w->exit);
+    add_sum(&tr->on_plane, &w->on_plane);
+    add_sum(&tr->absorbed, &w->absorbed);
+    add_sum(&tr->cutoff, &w->cutoff);
+    trace_stats *a = tr->st;
+    const trace_stats *b = w->st;
+    a->cut_by_depth += b->cut_by_depth;
+    a->cut_by_flux += b->cut_by_flux;
+    a->cut_by_budget += b->cut_by_budget;
+    a->budget_flux += b->budget_flux;
+    a->cut_by_sliver += b->cut_by_sliver;
+    a->missed_plane += b->missed_plane;
+    a->flood_fallbacks += b->flood_fallbacks;
+    a->uncovered_flux += b->uncovered_flux;
+}
+
+/* Appends worker beams [first, end) with their polygons, labels and paths to tr's result. */
+static bool append_beams(trace_tracer *tr, const trace_result *from, int first, int end)
+{
+    trace_result *r = tr->r;
+    long vertices = 0, events = 0;
+    for (int i = first; i < end; i++)
+        vertices += from->beams[i].vertex_count, events += from->beams[i].event_count;
+    if (!trace_grow((void **)&r->beams, &r->beam_capacity, (long)r->beam_count + (end - first),
+                    sizeof *r->beams) ||
+        !trace_grow((void **)&r->vertices, &r->vertex_capacity, r->vertex_count + vertices,
+                    sizeof *r->vertices) ||
+        !trace_grow((void **)&tr->s->labels, &tr->s->label_capacity, r->vertex_count + vertices,
+                    sizeof *tr->s->labels) ||
+        !trace_grow((void **)&r->events, &r->event_capacity, r->event_count + events,
+                    sizeof *r->events))
+        return trace_out_of_memory(tr);
+    for (int i = first; i < end; i++) {
+        trace_beam b = from->beams[i];
+        memcpy(r->vertices + r->vertex_count, from->vertices + b.vertex_first,
+               sizeof *r->vertices * (size_t)b.vertex_count);
+        memcpy(tr->s->labels + r->vertex_count, from->scratch->labels + b.vertex_first,
+               sizeof *tr->s->labels * (size_t)b.vertex_count);
+        memcpy(r->events + r->event_count, from->events + b.event_first,
+               sizeof *r->events * (size_t)b.event_count);
+        b.vertex_first = r->vertex_count, b.event_first = r->event_count;
+        r->vertex_count += b.vertex_count, r->event_count += b.event_count;
+        r->beams[r->beam_count++] = b;
+    }
+    return true;
+}
+
+/* The workers' results into tr's, caster by caster, samples in order within each. */
+static void merge(trace_tracer *tr, const worker *w, int threads)
+{
+    int casters = tr->desc->scene->caster_count;
+    for (int c = 0; c < casters && tr->status == CX_OK; c++)
+        for (int k = 0; k < threads && tr->status == CX_OK; k++)
+            append_beams(tr, w[k].tr.r, c > 0 ? w[k].caster_end[c - 1] : 0, w[k].caster_end[c]);
+    for (int k = 0; k < threads; k++)
+        add_counts(tr, &w[k].tr);
+}
+
+static bool reserve_workers(trace_scratch *s, int threads)
+{
+    if (s->worker_count >= threads)
+        return true;
+    trace_result *more = realloc(s->workers, sizeof *more * (size_t)threads);
+    if (!more)
+        return false;
+    for (int k = s->worker_count; k < threads; k++)
+        more[k] = (trace_result){0};
+    s->workers = more;
+    s->worker_count = threads;
+    return true;
+}
+
+/* Runs the workers, the calling thread as worker 0 (and as any that could not start). */
+static void run(worker *w, int threads)
+{
+    bool started[TRACE_MAX_THREADS] = {false};
+    for (int k = 1; k < threads; k++)
+        started[k] = pthread_create(&w[k].id, NULL, work, &w[k]) == 0;
+    work(&w[0]);
+    for (int k = 1; k < threads; k++)
+        if (started[k])
+            pthread_join(w[k].id, NULL);
+        else
+            work(&w[k]);
+}
+
+bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
+{
+    int casters = tr->desc->scene->caster_count;
+    worker w[TRACE_MAX_THREADS];
+    int *ends = calloc((size_t)threads * (size_t)(casters > 0 ? casters : 1), sizeof *ends);
+    if (!ends || !reserve_workers(tr->s, threads)) {
+        free(ends);
+        return trace_out_of_memory(tr);
+    }
+    for (int k = 0; k < threads; k++) {
+        w[k].light = light, w[k].e = e, w[k].caster_end = ends + (long)k * casters;
+        if (!prepare(tr, &w[k], &tr->s->workers[k], k, threads)) {
+            free(ends);
+            return trace_out_of_memory(tr);
+        }
+    }
+    run(w, threads);
+    long beams = 0;
+    bool whole = true;
+    for (int k = 0; k < threads; k++) {
+        if (w[k].tr.status != CX_OK)
+            tr->status = w[k].tr.status;
+        beams += w[k].tr.r->beam_count;
+        whole = whole && w[k].tr.st->cut_by_budget == 0;
+    }
+    /* Each worker had the whole budget: if none spent it and together they kept no more, the
+     * run on one thread would have cut nothing either. */
+    bool ok = tr->status == CX_OK && whole && beams <= tr->max_beams;
+    if (ok)
+        merge(tr, w, threads);
+    free(ends);
+    return ok && tr->status == CX_OK;
+}
+
+int trace_cpu_count(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : n > TRACE_MAX_THREADS ? TRACE_MAX_THREADS : (int)n;
+}
