@@ -117,8 +117,11 @@ static cx_status retrace(bench_state *b, int wavelengths, cx_diag *d)
     optics_samples_desc sd = {.count = b->dispersive ? wavelengths : 1};
     if (optics_samples_init(&b->samples, &sd, d) != CX_OK)
         return d->status;
-    trace_desc td = {
-        .scene = &b->scene, .samples = &b->samples, .ior = b->iors, .plane_only = true};
+    trace_desc td = {.scene = &b->scene,
+                     .samples = &b->samples,
+                     .ior = b->iors,
+                     .plane_only = true,
+                     .threads = trace_cpu_count()}; /* as render traces */
     return trace_run(&td, &b->trace, d);
 }
 

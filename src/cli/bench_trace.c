@@ -19,7 +19,8 @@ static void print_help(void)
            "Times the CPU beam tracer on SCENE (default: the round brilliant) for N = 3 and\n"
            "20 wavelength samples at depth 8 and 16, and prints a table: beams, batches, the\n"
            "median trace time over the runs and beams per second; then the median time of the\n"
-           "same trace keeping only the beams that reach the plane, as render and view do.\n\n"
+           "same trace keeping only the beams that reach the plane, as render and view do, on\n"
+           "one core and on all of them (render and view trace on all).\n\n"
            "  --runs N             timed runs per case, 1..1000 (default 21)\n"
            "%s",
            cli_scene_options_help());
@@ -27,16 +28,20 @@ static void print_help(void)
 
 /* Median trace_ms over `runs` runs reusing one result, as the viewer does. */
 static cx_status time_case(const scene *s, const optics_ior_model *iors, int count, int depth,
-                           bool plane_only, int runs, trace_result *r, double *median_ms,
-                           cx_diag *d)
+                           bool plane_only, int threads, int runs, trace_result *r,
+                           double *median_ms, cx_diag *d)
 {
     optics_samples sm;
     int traced = trace_needs_dispersion(s, iors) ? count : 1;
     if (optics_samples_init(&sm, &(optics_samples_desc){.count = traced}, d) != CX_OK)
         return d->status;
     double *ms = malloc(sizeof *ms * (size_t)runs);
-    trace_desc desc = {
-        .scene = s, .samples = &sm, .ior = iors, .depth = depth, .plane_only = plane_only};
+    trace_desc desc = {.scene = s,
+                       .samples = &sm,
+                       .ior = iors,
+                       .depth = depth,
+                       .plane_only = plane_only,
+                       .threads = threads};
     cx_status st = ms ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
     for (int i = 0; i < runs && st == CX_OK; i++) {
         st = trace_run(&desc, r, d);
@@ -57,22 +62,29 @@ static cx_status run_table(const cli_scene_opts *o, const scene *s, int runs, cx
     optics_ior_model *iors;
     if (cli_caster_iors(o, s, &iors, d) != CX_OK)
         return d->status;
-    printf("scene: %s, %d runs per case, one core\n\n", s->path, runs);
-    printf("| samples | traced | depth |    beams | batches | median ms |   beams/s | plane-only ms |\n");
-    printf("|--------:|-------:|------:|---------:|--------:|----------:|----------:|--------------:|\n");
+    int cores = trace_cpu_count();
+    printf("scene: %s, %d runs per case, one core but for the last column (%d)\n\n", s->path,
+           runs, cores);
+    printf("| samples | traced | depth |    beams | batches | median ms |   beams/s | plane-only ms "
+           "| plane-only ms, %2d cores |\n", cores);
+    printf("|--------:|-------:|------:|---------:|--------:|----------:|----------:|--------------:"
+           "|------------------------:|\n");
     const int counts[2] = {3, 20}, depths[2] = {8, 16};
     trace_result r = {0};
     cx_status st = CX_OK;
     for (int i = 0; i < 4 && st == CX_OK; i++) {
-        double ms = 0.0, plane_ms = 0.0;
-        st = time_case(s, iors, counts[i / 2], depths[i % 2], false, runs, &r, &ms, d);
+        double ms = 0.0, plane_ms = 0.0, cores_ms = 0.0;
+        int n = counts[i / 2], depth = depths[i % 2];
+        st = time_case(s, iors, n, depth, false, 1, runs, &r, &ms, d);
         trace_stats all = r.stats;
         if (st == CX_OK)
-            st = time_case(s, iors, counts[i / 2], depths[i % 2], true, runs, &r, &plane_ms, d);
+            st = time_case(s, iors, n, depth, true, 1, runs, &r, &plane_ms, d);
         if (st == CX_OK)
-            printf("| %7d | %6d | %5d | %8ld | %7ld | %9.3f | %9.3g | %13.3f |\n", counts[i / 2],
-                   all.traced_samples, depths[i % 2], all.beams, all.batches, ms,
-                   ms > 0.0 ? (double)all.beams / (ms * 1e-3) : 0.0, plane_ms);
+            st = time_case(s, iors, n, depth, true, cores, runs, &r, &cores_ms, d);
+        if (st == CX_OK)
+            printf("| %7d | %6d | %5d | %8ld | %7ld | %9.3f | %9.3g | %13.3f | %23.3f |\n", n,
+                   all.traced_samples, depth, all.beams, all.batches, ms,
+                   ms > 0.0 ? (double)all.beams / (ms * 1e-3) : 0.0, plane_ms, cores_ms);
     }
     trace_result_free(&r);
     free(iors);

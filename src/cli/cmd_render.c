@@ -184,6 +184,7 @@ static cx_status trace_scene(const render_opts *o, render_run *r, cx_diag *d)
         cli_trace_prepare(&o->trace, &r->scene, r->iors, &r->samples, &desc, d) != CX_OK)
         return d->status;
     desc.plane_only = true; /* a beam that misses the plane adds nothing to the image */
+    desc.threads = trace_cpu_count();
     double t0 = now_ms();
     cx_status s = trace_run(&desc, &r->trace, d);
     r->trace_ms = now_ms() - t0;

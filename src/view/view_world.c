@@ -203,7 +203,8 @@ cx_status view_world_trace(view_world *w, const view_settings *s, cx_diag *d)
                        .ior = w->used_iors,
                        .depth = s->depth,
                        .polarization_off = s->polarization_off,
-                       .plane_only = true}; /* the view shows the plane's caustic only */
+                       .plane_only = true, /* the view shows the plane's caustic only */
+                       .threads = trace_cpu_count()};
     double t0 = now_ms();
     cx_status st = trace_run(&desc, &w->trace, d);
     w->trace_ms = now_ms() - t0;
