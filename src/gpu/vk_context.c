@@ -596,6 +596,15 @@ void vk_image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout old_layo
                       VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
                       VkAccessFlags2 dst_access)
 {
+    vk_image_barrier_aspect(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, old_layout, new_layout,
+                            src_stage, src_access, dst_stage, dst_access);
+}
+
+void vk_image_barrier_aspect(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
+                             VkImageLayout old_layout, VkImageLayout new_layout,
+                             VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                             VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access)
+{
     VkImageMemoryBarrier2 barrier = {
         .sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2,
         .srcStageMask = src_stage,
@@ -607,7 +616,7 @@ void vk_image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout old_layo
         .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
         .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
         .image = image,
-        .subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}};
+        .subresourceRange = {aspect, 0, 1, 0, 1}};
     VkDependencyInfo dep = {.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
                             .imageMemoryBarrierCount = 1,
                             .pImageMemoryBarriers = &barrier};

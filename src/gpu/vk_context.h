@@ -129,5 +129,10 @@ void vk_image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout old_layo
                       VkImageLayout new_layout, VkPipelineStageFlags2 src_stage,
                       VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
                       VkAccessFlags2 dst_access);
+/* The same for the given aspect (a depth image: VK_IMAGE_ASPECT_DEPTH_BIT). */
+void vk_image_barrier_aspect(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
+                             VkImageLayout old_layout, VkImageLayout new_layout,
+                             VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                             VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
 
 #endif
