@@ -42,10 +42,9 @@ vec2 pixel_point(vec2 frag)
 }
 
 // Sweeps whose deposit is the exact t-integral alone (no flat share spread over the hull) are
-// drawn over their hull grown by GPU_DILATE_PIXELS and evaluated at stratified points jittered
+// drawn over their hull grown by pc.dilate pixels and evaluated at stratified points jittered
 // per pixel, so every pixel they touch is shaded whole and averaged without the fixed sample
 // pattern's bias along edges that follow the pixel grid.
-#define GPU_DILATE_PIXELS 1.5
 bool jittered_record(gpu_sweep rec)
 {
     return rec.kind == GPU_SWEEP_HULL && rec.spread == vec2(0.0) &&

@@ -17,7 +17,7 @@ layout(location = 4) flat out vec4 v_origin_spread;
 layout(location = 5) flat out uvec4 v_polygons; // poly_a, poly_b, vertex_count, kind
 layout(location = 6) flat out float v_tolerance;
 
-// Offset of hull vertex i that grows the convex, counter-clockwise hull by GPU_DILATE_PIXELS
+// Offset of hull vertex i that grows the convex, counter-clockwise hull by pc.dilate
 // pixels on every side: along the mitre of its two edges' outward normals (the mitre polygon
 // contains the grown hull; very sharp corners are capped at 8 times the distance, which the
 // hulls of real sweeps never reach).
@@ -32,7 +32,7 @@ vec2 dilation(gpu_sweep rec, uint i)
     if (n0 == vec2(0.0)) n0 = n1;
     if (n1 == vec2(0.0)) n1 = n0;
     vec2 px = abs(pixel_size());
-    float r = GPU_DILATE_PIXELS * max(px.x, px.y);
+    float r = pc.dilate * max(px.x, px.y);
     return r * (n0 + n1) / max(1.0 + dot(n0, n1), 1.0 / 32.0);
 }
 

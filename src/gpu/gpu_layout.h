@@ -141,6 +141,7 @@ GPU_STRUCT_BEGIN(gpu_push)
     GPU_UINT(height);
     GPU_UINT(shadow_count); /* vertices of the shadow polygon, 0 = no shadow */
     GPU_UINT(samples);      /* samples per pixel of the render target */
+    GPU_FLOAT(dilate);      /* pixels by which jittered records' hulls grow (gpu_dilate_pixels) */
 GPU_STRUCT_END(gpu_push)
 
 #ifndef VULKAN
@@ -148,7 +149,7 @@ _Static_assert(sizeof(gpu_vertex) == 16, "gpu_vertex must match std430");
 _Static_assert(sizeof(gpu_beam) == 32, "gpu_beam must match std430");
 _Static_assert(sizeof(gpu_batch) == 32, "gpu_batch must match std430");
 _Static_assert(sizeof(gpu_sweep) == 80, "gpu_sweep must match std430");
-_Static_assert(sizeof(gpu_push) == 116, "gpu_push must match std430");
+_Static_assert(sizeof(gpu_push) == 120, "gpu_push must match std430");
 #endif
 
 #endif

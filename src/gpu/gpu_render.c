@@ -277,6 +277,20 @@ static void set_vec4(float out[4], vec3 v, double w)
     out[0] = (float)v.x, out[1] = (float)v.y, out[2] = (float)v.z, out[3] = (float)w;
 }
 
+/* How far (in pixels) a jittered record's hull must grow so that every sample whose jittered
+ * point lies in the sweep is rasterised. Sample k is shaded when its own position is inside
+ * the grown hull, and evaluated at a point of its jitter cell (sweep_jitter): one quarter of
+ * the pixel with 4 samples, which holds that sample's standard position (0.375, 0.125),
+ * (0.875, 0.375), (0.125, 0.625) or (0.625, 0.875), at most 0.53 px from the cell's far corner;
+ * the whole pixel with one sample at its centre, at most 0.71 px. Without the standard
+ * positions, a point anywhere in the pixel may stand for a sample anywhere: 1.42 px. */
+static float dilate_pixels(const gpu_renderer *r)
+{
+    if (r->samples <= 1)
+        return 0.75f;
+    return r->samples == 4 && r->ctx->properties.limits.standardSampleLocations ? 0.6f : 1.5f;
+}
+
 static gpu_push make_push(const gpu_renderer *r, const gpu_plan *plan, const double extent[4])
 {
     gpu_push p = {0};
@@ -296,6 +310,7 @@ static gpu_push make_push(const gpu_renderer *r, const gpu_plan *plan, const dou
     p.height = (uint32_t)r->height;
     p.shadow_count = (uint32_t)plan->shadow_count;
     p.samples = (uint32_t)r->samples;
+    p.dilate = dilate_pixels(r);
     return p;
 }
 

@@ -271,7 +271,8 @@ static void twin_colour(const double (*p)[4][2], const double *flux, const sampl
 
 /* The analytic image of a translating, growing square against the double C twin evaluated
  * at the pixels' sample points: four sweeps (two interior, two to the extrapolated black
- * ends). */
+ * ends). Every pixel is compared, so one sample lost at an edge (a hull grown too little for
+ * the jittered points) fails: it changes its pixel by up to a quarter. */
 static void test_twin(gpu_renderer *r, const samples3 *o)
 {
     static synth s;
@@ -298,7 +299,7 @@ static void test_twin(gpu_renderer *r, const samples3 *o)
     double worst = 0.0, peak = 0.0;
     int n = r->samples;
     double dx = (f.extent[2] - f.extent[0]) / img.width, dz = (f.extent[3] - f.extent[1]) / img.height;
-    for (int pix = 0; pix < img.width * img.height; pix += 7) {
+    for (int pix = 0; pix < img.width * img.height; pix++) {
         int i = pix % img.width, j = pix / img.width;
         double rgb[3] = {0, 0, 0};
         for (int k = 0; k < n; k++) {
@@ -319,7 +320,7 @@ static void test_twin(gpu_renderer *r, const samples3 *o)
     printf("analytic vs C twin (%d jittered samples per pixel): worst %.3g of peak %.3g\n", n, worst,
            peak);
     CHECK(peak > 0.0);
-    CHECK(worst <= 2e-3 * peak);
+    CHECK(worst <= 1e-4 * peak);
     gpu_image_free(&img);
 }
 
