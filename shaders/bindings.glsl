@@ -30,6 +30,7 @@ layout(std430, set = 0, binding = GPU_BINDING_DRAWS_PIXEL) BINDINGS_ACCESS buffe
 layout(std430, set = 0, binding = GPU_BINDING_COUNTERS) BINDINGS_ACCESS buffer Counters {
     uint counters[];
 };
+layout(std430, set = 0, binding = GPU_BINDING_EDGES) BINDINGS_ACCESS buffer Edges { vec4 edges[]; };
 
 layout(push_constant) uniform Push { gpu_push pc; };
 

@@ -15,14 +15,15 @@ layout(location = 1) flat in float v_t;
 layout(location = 2) flat in vec4 v_colour_a;
 layout(location = 3) flat in vec4 v_colour_b;
 layout(location = 4) flat in vec4 v_origin_spread;
-layout(location = 5) flat in uvec4 v_polygons;
-layout(location = 6) flat in float v_tolerance;
+layout(location = 5) flat in uvec4 v_fields;
 layout(location = 0) out vec4 out_colour;
 
-uint g_pa, g_pb;
+uint g_pa, g_pb, g_edges;
 vec2 g_origin;
 #define SWEEP_VERTEX_A(i) (plane[g_pa + (i)] - g_origin)
 #define SWEEP_VERTEX_B(i) (plane[g_pb + (i)] - g_origin)
+// The edges the compute pass formed for this sweep (sweeps.comp, write_edges).
+#define SWEEP_EDGE(i) sweep_edge(edges[g_edges + 2u * (i)], edges[g_edges + 2u * (i) + 1u])
 #ifdef CAUSTIC_PER_PIXEL
 #define SWEEP_BOX_AREA
 #endif
@@ -65,12 +66,12 @@ gpu_sweep record_from_inputs()
     rec.colour_b = v_colour_b;
     rec.origin = v_origin_spread.xy;
     rec.spread = v_origin_spread.zw;
-    rec.poly_a = v_polygons.x;
-    rec.poly_b = v_polygons.y;
-    rec.vertex_count = v_polygons.z;
-    rec.kind = v_polygons.w;
-    rec.hull_first = rec.hull_count = rec.exact = 0u;
-    rec.tolerance = v_tolerance;
+    rec.poly_a = rec.poly_b = 0u;
+    rec.hull_first = v_fields.x;
+    rec.vertex_count = v_fields.y;
+    rec.kind = v_fields.z;
+    rec.hull_count = rec.exact = 0u;
+    rec.tolerance = 0.0;
     return rec;
 }
 
@@ -84,14 +85,12 @@ void main()
     } else {
         vec2 w = vec2(rec.colour_a.w, rec.colour_b.w), it = vec2(0.0);
         if (w != vec2(0.0)) {
-            g_pa = rec.poly_a;
-            g_pb = rec.poly_b;
-            g_origin = rec.origin;
+            g_edges = rec.hull_first;
             vec2 offset = jittered_record(rec)
                               ? sweep_jitter(uvec2(gl_FragCoord.xy), uint(gl_SampleID), pc.samples)
                               : gl_SamplePosition;
             vec2 x = pixel_point(floor(gl_FragCoord.xy) + offset);
-            it = sweep_coverage_tol(x - rec.origin, rec.vertex_count, rec.tolerance);
+            it = sweep_coverage_edges(x - rec.origin, rec.vertex_count, 0.0, 0.0);
         }
         rgb = rec.colour_a.rgb * (w.x * it.x + rec.spread.x) +
               rec.colour_b.rgb * (w.y * it.y + rec.spread.y);

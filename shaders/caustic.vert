@@ -14,8 +14,7 @@ layout(location = 1) flat out float v_t;
 layout(location = 2) flat out vec4 v_colour_a;
 layout(location = 3) flat out vec4 v_colour_b;
 layout(location = 4) flat out vec4 v_origin_spread;
-layout(location = 5) flat out uvec4 v_polygons; // poly_a, poly_b, vertex_count, kind
-layout(location = 6) flat out float v_tolerance;
+layout(location = 5) flat out uvec4 v_fields; // hull_first (where the edges are), vertex_count, kind
 
 // Offset of hull vertex i that grows the convex, counter-clockwise hull by pc.dilate
 // pixels on every side: along the mitre of its two edges' outward normals (the mitre polygon
@@ -76,7 +75,6 @@ void main()
     v_colour_a = rec.colour_a;
     v_colour_b = rec.colour_b;
     v_origin_spread = vec4(rec.origin, rec.spread);
-    v_polygons = uvec4(rec.poly_a, rec.poly_b, rec.vertex_count, rec.kind);
-    v_tolerance = rec.tolerance;
+    v_fields = uvec4(rec.hull_first, rec.vertex_count, rec.kind, 0u);
     gl_Position = plane_to_clip(p);
 }

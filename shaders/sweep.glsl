@@ -14,9 +14,12 @@
 // and in the compute pass: vec3 coef = sweep_area_quadratic(n);
 //     vec2 omega = sweep_weights_scaled(phi_a, phi_b, coef, sweep_extent(n));
 // where a singular side comes back as ω = 0 with phi != 0 (see sweep.h for the fallback).
+// A caller that forms the edges once per sweep (sweep_edge_affine, in the compute pass) also
+// defines SWEEP_EDGE(i) to load edge i as a sweep_edge, and calls sweep_coverage_edges.
 //
 // Plane coordinates should be relative to an origin near the sweep: float keeps ~7 digits of
-// |x|, and the edge functions use x − V_i directly.
+// |x|, and the edge functions are affine in x (sweep_edge_affine), so they lose that much of
+// |x| and |V_i| to cancellation.
 #ifndef SWEEP_GLSL
 #define SWEEP_GLSL
 
@@ -93,30 +96,61 @@ float sweep_next_root(vec3 c, float after)
     return sweep_root_after(sweep_roots(c), after);
 }
 
-// Edge i's function at x: (c0, c1, c2) of c0 + c1 t + c2 t², scaled to max |c| = 1, and w = 1;
-// w = 0 for a degenerate edge, which must be skipped (the C twin returns w, fills c[3]).
-vec4 sweep_edge_poly(vec2 x, uint n, uint i, float tol)
+// Largest |V|∞ over P_a and P_b: how far the sweep reaches from its frame's origin.
+float sweep_reach(uint n)
 {
+    float e = 0.0;
+    if (n < 1u || n > uint(SWEEP_MAX_VERTICES)) return 0.0;
+    for (uint i = 0u; i < n; i++) {
+        vec2 a = abs(SWEEP_VERTEX_A(i)), b = abs(SWEEP_VERTEX_B(i));
+        e = max(e, max(a.x, a.y));
+        e = max(e, max(b.x, b.y));
+    }
+    return e;
+}
+
+// Edge i as an affine function of x: its quadratic in t at x is
+// k.xyz + x.x (g.x, g.y, 0) + x.y (g.z, g.w, 0), scaled by its largest term at the reach;
+// k.w = 1, or everything 0 for a degenerate edge, which must be skipped (the twin's live).
+struct sweep_edge {
+    vec4 k;
+    vec4 g;
+};
+
+sweep_edge sweep_edge_affine(uint n, uint i, float tol, float reach)
+{
+    sweep_edge e = sweep_edge(vec4(0.0), vec4(0.0));
     uint j = i + 1u < n ? i + 1u : 0u;
     vec2 ai = SWEEP_VERTEX_A(i), bi = SWEEP_VERTEX_B(i);
     vec2 ea = SWEEP_VERTEX_A(j) - ai, eb = SWEEP_VERTEX_B(j) - bi;
     vec2 ma = abs(ea), mb = abs(eb);
-    if (max(max(ma.x, ma.y), max(mb.x, mb.y)) <= tol) return vec4(0.0);
+    if (max(max(ma.x, ma.y), max(mb.x, mb.y)) <= tol) return e;
     vec2 ed = eb - ea;
     vec2 d = bi - ai;
-    vec2 wa = x - ai;
-    vec3 c;
-    c.x = sweep_cross2(ea, wa);
-    c.y = sweep_cross2(ed, wa) - sweep_cross2(ea, d);
-    c.z = -sweep_cross2(ed, d);
-    float s = max(abs(c.x), max(abs(c.y), abs(c.z)));
-    if (s > 0.0) {
-        c *= 1.0 / s;
-    }
-    return vec4(c, 1.0);
+    vec3 k = vec3(-sweep_cross2(ea, ai), -sweep_cross2(ed, ai) - sweep_cross2(ea, d),
+                  -sweep_cross2(ed, d));
+    vec4 g = vec4(-ea.y, -ed.y, ea.x, ed.x);
+    vec4 mg = abs(g);
+    float s = max(abs(k.x), max(abs(k.y), abs(k.z)));
+    s = max(s, reach * max(max(mg.x, mg.y), max(mg.z, mg.w)));
+    float inv = s > 0.0 ? 1.0 / s : 1.0;
+    e.k = vec4(k * inv, 1.0);
+    e.g = g * inv;
+    return e;
 }
 
-// One edge in one pass of sweep_coverage: its sign at mid, and its next root after t1.
+vec3 sweep_edge_at(sweep_edge e, vec2 x)
+{
+    return vec3(e.k.x + e.g.x * x.x + e.g.z * x.y, e.k.y + e.g.y * x.x + e.g.w * x.y, e.k.z);
+}
+
+// Where the includer keeps no edges of its own (SWEEP_EDGE(i) giving a sweep_edge, made by
+// sweep_edge_affine), they are formed from the vertices as they are needed.
+#ifndef SWEEP_EDGE
+#define SWEEP_EDGE(i) sweep_edge_affine(n, (i), tol, reach)
+#endif
+
+// One edge in one pass of sweep_coverage_pieces: its sign at mid, and its next root after t1.
 void sweep_test_edge(vec3 c, vec2 r, float mid, float t1, inout bool pos, inout bool neg,
                      inout float next)
 {
@@ -126,44 +160,24 @@ void sweep_test_edge(vec3 c, vec2 r, float mid, float t1, inout bool pos, inout 
     next = min(next, sweep_root_after(r, t1));
 }
 
-// Sweeps of at most this many vertices keep their edge functions and roots at x for all the
-// passes of sweep_coverage, instead of forming them again in each (the twin has the same).
-#define SWEEP_CACHED_EDGES 8
-vec3 sweep_cache_c[SWEEP_CACHED_EDGES];
-vec2 sweep_cache_r[SWEEP_CACHED_EDGES];
-
-// The edges of the sweep shorter than this are skipped by sweep_coverage_tol.
+// The edges of the sweep shorter than this are skipped.
 float sweep_tolerance(uint n) { return SWEEP_COINCIDENT_REL * sweep_extent(n); }
 
-// sweep_coverage with its tolerance, sweep_tolerance(n), made once per sweep by the caller.
-vec2 sweep_coverage_tol(vec2 x, uint n, float tol)
+// The general walk: [0, 1] cut at every edge root, each piece tested at its midpoint (tol and
+// reach only serve SWEEP_EDGE when it forms the edges here).
+vec2 sweep_coverage_pieces(vec2 x, uint n, float tol, float reach)
 {
     vec2 s = vec2(0.0);
     if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return s;
-    if (!(tol < 3.0e38)) return s;
-    // A degenerate edge is cached as the zero function without roots: it never decides.
-    bool cached = n <= uint(SWEEP_CACHED_EDGES);
-    if (cached) {
-        // Constant trip counts, so the compiler can unroll and keep the cache in registers.
-        for (uint i = 0u; i < uint(SWEEP_CACHED_EDGES); i++) {
-            vec4 p = i < n ? sweep_edge_poly(x, n, i, tol) : vec4(0.0);
-            sweep_cache_c[i] = p.w == 0.0 ? vec3(0.0) : p.xyz;
-            sweep_cache_r[i] = p.w == 0.0 ? vec2(2.0) : sweep_roots(p.xyz);
-        }
-    }
-    // Piece by piece: each pass tests [t0, t1] at its midpoint and finds the next breakpoint.
     float t0 = 0.0, t1 = 0.0;
     for (uint pass = 0u; pass < 2u * n + 2u; pass++) {
         float mid = 0.5 * (t0 + t1), next = 1.0;
         bool pos = false, neg = false;
-        if (cached) {
-            for (uint i = 0u; i < uint(SWEEP_CACHED_EDGES); i++)
-                sweep_test_edge(sweep_cache_c[i], sweep_cache_r[i], mid, t1, pos, neg, next);
-        } else {
-            for (uint i = 0u; i < n; i++) {
-                vec4 p = sweep_edge_poly(x, n, i, tol);
-                if (p.w != 0.0) sweep_test_edge(p.xyz, sweep_roots(p.xyz), mid, t1, pos, neg, next);
-            }
+        for (uint i = 0u; i < n; i++) {
+            sweep_edge e = SWEEP_EDGE(i);
+            if (e.k.w == 0.0) continue;
+            vec3 c = sweep_edge_at(e, x);
+            sweep_test_edge(c, sweep_roots(c), mid, t1, pos, neg, next);
         }
         if (pos != neg && t1 > t0) {
             float len = t1 - t0, m1 = len * mid;
@@ -175,6 +189,75 @@ vec2 sweep_coverage_tol(vec2 x, uint n, float tol)
         t1 = next;
     }
     return s;
+}
+
+// The part of [0, 1] one edge allows for one orientation (a: which of its pieces [0, r1],
+// [r1, r2], [r2, 1] have the wanted sign): one interval narrowing [lo, hi], or, when only
+// the middle piece is not allowed, the hole (r1, r2), counted in holes (the last kept).
+void sweep_allow(bvec3 a, float r1, float r2, inout float lo, inout float hi, inout vec2 hole,
+                 inout uint holes)
+{
+    if (a.x && !a.y && a.z) {
+        hole = vec2(r1, r2);
+        holes++;
+        return;
+    }
+    float l = a.x ? 0.0 : a.y ? r1 : a.z ? r2 : 1.0;
+    float h = a.z ? 1.0 : a.y ? r2 : a.x ? r1 : 0.0;
+    lo = max(lo, l);
+    hi = min(hi, h);
+}
+
+// (∫ (1 − t) dt, ∫ t dt) over [u, v], or zeros when it is empty.
+vec2 sweep_interval_moments(float u, float v)
+{
+    if (!(v > u)) return vec2(0.0);
+    float len = v - u, m1 = len * 0.5 * (u + v);
+    return vec2(len - m1, m1);
+}
+
+// The moments of [lo, hi] less the hole when holes is 1.
+vec2 sweep_span_moments(float lo, float hi, vec2 hole, uint holes)
+{
+    if (holes == 0u) return sweep_interval_moments(lo, hi);
+    return sweep_interval_moments(lo, min(hi, hole.x)) + sweep_interval_moments(max(lo, hole.y), hi);
+}
+
+// (i0, i1) at x in one pass over the edges: per orientation, the intersection of the
+// intervals each edge allows, less their holes; more than one hole falls back to the walk.
+vec2 sweep_coverage_edges(vec2 x, uint n, float tol, float reach)
+{
+    if (n < 3u || n > uint(SWEEP_MAX_VERTICES) || any(isnan(x)) || any(isinf(x))) return vec2(0.0);
+    float lo_p = 0.0, hi_p = 1.0, lo_n = 0.0, hi_n = 1.0;
+    vec2 hole_p = vec2(2.0), hole_n = vec2(2.0);
+    uint holes_p = 0u, holes_n = 0u;
+    bool live = false;
+    for (uint i = 0u; i < n; i++) {
+        sweep_edge e = SWEEP_EDGE(i);
+        if (e.k.w == 0.0) continue;
+        live = true;
+        vec3 c = sweep_edge_at(e, x);
+        vec2 r = sweep_roots(c);
+        float u = r.x > 0.0 && r.x < 1.0 ? r.x : 1.0, v = r.y > 0.0 && r.y < 1.0 ? r.y : 1.0;
+        float r1 = min(u, v), r2 = max(u, v);
+        vec3 m = vec3(0.5 * r1, 0.5 * (r1 + r2), 0.5 * (r2 + 1.0));
+        bvec3 pos = greaterThan((c.z * m + c.y) * m + c.x, vec3(0.0));
+        sweep_allow(pos, r1, r2, lo_p, hi_p, hole_p, holes_p);
+        sweep_allow(not(pos), r1, r2, lo_n, hi_n, hole_n, holes_n);
+        if (!(hi_p > lo_p) && !(hi_n > lo_n)) return vec2(0.0);
+    }
+    if (!live) return vec2(0.0);
+    if (holes_p > 1u || holes_n > 1u) return sweep_coverage_pieces(x, n, tol, reach);
+    return sweep_span_moments(lo_p, hi_p, hole_p, holes_p) +
+           sweep_span_moments(lo_n, hi_n, hole_n, holes_n);
+}
+
+// sweep_coverage with its tolerance, sweep_tolerance(n), made once per sweep by the caller.
+vec2 sweep_coverage_tol(vec2 x, uint n, float tol)
+{
+    if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return vec2(0.0);
+    if (!(tol < 3.0e38)) return vec2(0.0);
+    return sweep_coverage_edges(x, n, tol, sweep_reach(n));
 }
 
 // (i0, i1) = (∫_T (1 − t) dt, ∫_T t dt), T = { t in [0, 1] : x in P(t) }.

@@ -210,6 +210,20 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
     }
 }
 
+// The sweep's edges for its fragments (sweep_edge_affine), 2 vec4 each at its hull_first;
+// all dead when its tolerance is not finite, so that it covers nothing.
+void write_edges(gpu_sweep rec, uint v)
+{
+    float reach = sweep_reach(v);
+    bool ok = rec.tolerance < 3.0e38;
+    for (uint i = 0u; i < v; i++) {
+        sweep_edge e = ok ? sweep_edge_affine(v, i, rec.tolerance, reach)
+                          : sweep_edge(vec4(0.0), vec4(0.0));
+        edges[rec.hull_first + 2u * i] = e.k;
+        edges[rec.hull_first + 2u * i + 1u] = e.g;
+    }
+}
+
 // Analytic sweep: weights from sweep.glsl, hull, and the singular sides' flat share.
 void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
 {
@@ -225,6 +239,7 @@ void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
     vec2 omega = sweep_weights_scaled(phi.x, phi.y, sweep_area_quadratic(v), sweep_extent(v));
     rec.colour_a.w = omega.x;
     rec.colour_b.w = omega.y;
+    write_edges(rec, v);
     uint h = build_hull(v, rec.hull_first);
     bvec2 singular = bvec2(phi.x != 0.0 && omega.x == 0.0, phi.y != 0.0 && omega.y == 0.0);
     if (any(singular)) {

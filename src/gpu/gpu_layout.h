@@ -25,7 +25,9 @@
 #define GPU_BINDING_SHADOW 7      /* vec2[]: the casters' shadow, a convex polygon (input) */
 #define GPU_BINDING_DRAWS_PIXEL 8 /* VkDrawIndirectCommand[]: the records shaded once per pixel */
 #define GPU_BINDING_COUNTERS 9    /* uint[GPU_COUNTER_COUNT]: what the compute pass counts */
-#define GPU_BINDING_COUNT 10
+#define GPU_BINDING_EDGES 10      /* vec4[]: analytic sweeps' edges (sweep_edge: k, g), 2 per edge,
+                                   * at the record's hull_first (a hull has room for 2n points) */
+#define GPU_BINDING_COUNT 11
 
 /* Counters: records with a focus side (zero area: its flux spread over the hull or splatted
  * into one pixel, DESIGN §7). */

@@ -253,6 +253,7 @@ static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_p
         [GPU_BINDING_SHADOW] = (VkDeviceSize)plan->shadow_count * 2 * sizeof(float),
         [GPU_BINDING_DRAWS_PIXEL] = (VkDeviceSize)plan->sweep_count * sizeof(VkDrawIndirectCommand),
         [GPU_BINDING_COUNTERS] = GPU_COUNTER_COUNT * sizeof(uint32_t),
+        [GPU_BINDING_EDGES] = (VkDeviceSize)plan->hull_count * 4 * sizeof(float),
     };
     for (int k = 0; k < GPU_BINDING_COUNT; k++)
         if (ensure_buffer(r, k, sizes[k], d) != CX_OK)

@@ -78,33 +78,51 @@ static double sweep_next_root(const double c[3], double after)
     return sweep_root_after(r, after);
 }
 
-/* Edge function of edge i at x as c0 + c1 t + c2 t², scaled so max |c_k| = 1 (only its sign
- * and roots matter; the scaling keeps float from under- or overflowing). With E(t) = ea + t ed
- * (the edge vector) and W(t) = wa − t d (x − V_i(t)): cross(E, W) = cross(ea, wa)
- * + t (cross(ed, wa) − cross(ea, d)) − t² cross(ed, d). Returns 0 for a degenerate edge
- * (its endpoints coincide in both P_a and P_b), which must be skipped. (The GLSL returns
- * vec4(c, 1) or vec4(0): no out parameter, so the file also compiles as C++ for tests.) */
-static int sweep_edge_poly(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
-                           int i, double tol, double c[3])
+double sweep_reach(const double (*pa)[2], const double (*pb)[2], int n)
 {
+    double e = 0.0;
+    if (n < 1 || n > SWEEP_MAX_VERTICES) return 0.0;
+    for (int i = 0; i < n; i++) {
+        e = max2(e, absmax2(pa[i][0], pa[i][1]));
+        e = max2(e, absmax2(pb[i][0], pb[i][1]));
+    }
+    return e;
+}
+
+/* Edge i's function at x is c0 + c1 t + c2 t². With E(t) = ea + t ed (the edge vector) and
+ * W(t) = x − ai − t d (x − V_i(t)): cross(E, W) = cross(ea, x − ai) + t (cross(ed, x − ai)
+ * − cross(ea, d)) − t² cross(ed, d), affine in x: c = k + x_x gx + x_y gy with
+ * k = (−cross(ea, ai), −cross(ed, ai) − cross(ea, d), −cross(ed, d)), gx = (−ea_y, −ed_y, 0),
+ * gy = (ea_x, ed_x, 0). All are divided by their largest term at the reach (only the sign and
+ * roots matter; the scale keeps float from under- or overflowing). A degenerate edge (its
+ * endpoints coincide in both P_a and P_b) is all zeros with live = 0, and must be skipped. */
+void sweep_edge_affine(const double (*pa)[2], const double (*pb)[2], int n, int i, double tol,
+                       double reach, sweep_edge *e)
+{
+    *e = (sweep_edge){{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}, 0};
     int j = i + 1 < n ? i + 1 : 0;
     double eax = pa[j][0] - pa[i][0], eay = pa[j][1] - pa[i][1];
     double ebx = pb[j][0] - pb[i][0], eby = pb[j][1] - pb[i][1];
-    if (max2(absmax2(eax, eay), absmax2(ebx, eby)) <= tol) return 0;
+    if (max2(absmax2(eax, eay), absmax2(ebx, eby)) <= tol) return;
     double edx = ebx - eax, edy = eby - eay;
     double dx = pb[i][0] - pa[i][0], dy = pb[i][1] - pa[i][1];
-    double wax = x[0] - pa[i][0], way = x[1] - pa[i][1];
-    c[0] = cross2(eax, eay, wax, way);
-    c[1] = cross2(edx, edy, wax, way) - cross2(eax, eay, dx, dy);
-    c[2] = -cross2(edx, edy, dx, dy);
-    double s = max2(fabs(c[0]), absmax2(c[1], c[2]));
-    if (s > 0.0) {
-        double inv = 1.0 / s;
-        c[0] *= inv;
-        c[1] *= inv;
-        c[2] *= inv;
-    }
-    return 1;
+    double k[3] = {-cross2(eax, eay, pa[i][0], pa[i][1]),
+                   -cross2(edx, edy, pa[i][0], pa[i][1]) - cross2(eax, eay, dx, dy),
+                   -cross2(edx, edy, dx, dy)};
+    double g[4] = {-eay, -edy, eax, edx}; /* gx = (g0, g1), gy = (g2, g3) */
+    double s = max2(fabs(k[0]), absmax2(k[1], k[2]));
+    s = max2(s, reach * max2(absmax2(g[0], g[1]), absmax2(g[2], g[3])));
+    double inv = s > 0.0 ? 1.0 / s : 1.0;
+    for (int m = 0; m < 3; m++) e->k[m] = k[m] * inv;
+    for (int m = 0; m < 4; m++) e->g[m] = g[m] * inv;
+    e->live = 1;
+}
+
+void sweep_edge_at(const sweep_edge *e, const double x[2], double c[3])
+{
+    c[0] = e->k[0] + e->g[0] * x[0] + e->g[2] * x[1];
+    c[1] = e->k[1] + e->g[1] * x[0] + e->g[3] * x[1];
+    c[2] = e->k[2];
 }
 
 double sweep_tolerance(const double (*pa)[2], const double (*pb)[2], int n)
@@ -112,7 +130,7 @@ double sweep_tolerance(const double (*pa)[2], const double (*pb)[2], int n)
     return SWEEP_COINCIDENT_REL * sweep_extent(pa, pb, n);
 }
 
-/* One edge in one pass of sweep_coverage_tol: its sign at mid, and its next root after t1. */
+/* One edge in one pass of sweep_coverage_pieces: its sign at mid, and its next root after t1. */
 static void sweep_test_edge(const double c[3], const double r[2], double mid, double t1, int *pos,
                             int *neg, double *next)
 {
@@ -122,28 +140,12 @@ static void sweep_test_edge(const double c[3], const double r[2], double mid, do
     *next = min2(*next, sweep_root_after(r, t1));
 }
 
-void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
-                        double tol, double *i0, double *i1)
+void sweep_coverage_pieces(const double x[2], const sweep_edge *edges, int n, double *i0,
+                           double *i1)
 {
     double s0 = 0.0, s1 = 0.0;
     *i0 = *i1 = 0.0;
     if (n < 3 || n > SWEEP_MAX_VERTICES) return;
-    if (!isfinite(tol)) return;
-    /* Sweeps of at most SWEEP_CACHED_EDGES vertices form their edge functions and roots at x
-     * once for all the passes below (the shader's loops over the cache have a constant trip
-     * count, so it stays in registers). A degenerate edge is cached as the zero function
-     * without roots: it never decides. */
-    double cache_c[SWEEP_CACHED_EDGES][3], cache_r[SWEEP_CACHED_EDGES][2];
-    int cached = n <= SWEEP_CACHED_EDGES;
-    if (cached) {
-        for (int i = 0; i < SWEEP_CACHED_EDGES; i++) {
-            double c[3] = {0.0, 0.0, 0.0};
-            int ok = i < n && sweep_edge_poly(x, pa, pb, n, i, tol, c);
-            for (int k = 0; k < 3; k++) cache_c[i][k] = ok ? c[k] : 0.0;
-            if (ok) sweep_roots(c, cache_r[i]);
-            else cache_r[i][0] = cache_r[i][1] = 2.0;
-        }
-    }
     /* Walk [0, 1] piece by piece: one pass over the edges tests the piece [t0, t1] at its
      * midpoint and finds the next breakpoint after t1 (the smallest edge root beyond it).
      * Breakpoints strictly increase, and there are at most 2n, so 2n + 2 passes suffice. */
@@ -151,16 +153,12 @@ void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (
     for (int pass = 0; pass < 2 * n + 2; pass++) {
         double mid = 0.5 * (t0 + t1), next = 1.0;
         int pos = 0, neg = 0;
-        if (cached) {
-            for (int i = 0; i < SWEEP_CACHED_EDGES; i++)
-                sweep_test_edge(cache_c[i], cache_r[i], mid, t1, &pos, &neg, &next);
-        } else {
-            for (int i = 0; i < n; i++) {
-                double c[3], r[2];
-                if (!sweep_edge_poly(x, pa, pb, n, i, tol, c)) continue;
-                sweep_roots(c, r);
-                sweep_test_edge(c, r, mid, t1, &pos, &neg, &next);
-            }
+        for (int i = 0; i < n; i++) {
+            if (!edges[i].live) continue;
+            double c[3], r[2];
+            sweep_edge_at(&edges[i], x, c);
+            sweep_roots(c, r);
+            sweep_test_edge(c, r, mid, t1, &pos, &neg, &next);
         }
         if (pos != neg && t1 > t0) {
             /* ∫_t0^t1 t dt = (t1 − t0)(t0 + t1)/2, and ∫ (1 − t) dt is the rest of the length. */
@@ -174,6 +172,109 @@ void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (
     }
     *i0 = s0;
     *i1 = s1;
+}
+
+/* The part of [0, 1] one edge allows for one orientation, given which of its pieces [0, r1],
+ * [r1, r2], [r2, 1] have the wanted sign (a0, a1, a2): neighbouring allowed pieces join, so it
+ * is one interval, narrowing [lo, hi], except when the two outer pieces are allowed and the
+ * middle one is not: then [0, 1] with the hole (r1, r2), counted in *holes (the last kept). */
+static void sweep_allow(int a0, int a1, int a2, double r1, double r2, double *lo, double *hi,
+                        double hole[2], int *holes)
+{
+    if (a0 && !a1 && a2) {
+        hole[0] = r1;
+        hole[1] = r2;
+        (*holes)++;
+        return;
+    }
+    double l = a0 ? 0.0 : a1 ? r1 : a2 ? r2 : 1.0;
+    double h = a2 ? 1.0 : a1 ? r2 : a0 ? r1 : 0.0;
+    *lo = max2(*lo, l);
+    *hi = min2(*hi, h);
+}
+
+/* (∫ (1 − t) dt, ∫ t dt) over [u, v], or zeros when it is empty. */
+static void sweep_interval_moments(double u, double v, double m[2])
+{
+    m[0] = m[1] = 0.0;
+    if (!(v > u)) return;
+    double len = v - u, m1 = len * 0.5 * (u + v);
+    m[0] = len - m1;
+    m[1] = m1;
+}
+
+/* The moments of [lo, hi] less the hole (h0, h1) when holes is 1. */
+static void sweep_span_moments(double lo, double hi, const double hole[2], int holes, double m[2])
+{
+    if (holes == 0) {
+        sweep_interval_moments(lo, hi, m);
+        return;
+    }
+    double m0[2], m1[2];
+    sweep_interval_moments(lo, min2(hi, hole[0]), m0);
+    sweep_interval_moments(max2(lo, hole[1]), hi, m1);
+    m[0] = m0[0] + m1[0];
+    m[1] = m0[1] + m1[1];
+}
+
+void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, double *i0,
+                          double *i1)
+{
+    *i0 = *i1 = 0.0;
+    if (n < 3 || n > SWEEP_MAX_VERTICES || !isfinite(x[0]) || !isfinite(x[1])) return;
+    /* T = T+ ∪ T−: the t where every live edge function is > 0 (CCW), or every one <= 0
+     * (CW; the two meet only at roots). Each edge allows an interval of t per orientation, or
+     * [0, 1] less one hole, so T± is an interval less its holes. */
+    double lo_p = 0.0, hi_p = 1.0, lo_n = 0.0, hi_n = 1.0, hole_p[2] = {2.0, 2.0},
+           hole_n[2] = {2.0, 2.0};
+    int holes_p = 0, holes_n = 0, live = 0;
+    for (int i = 0; i < n; i++) {
+        if (!edges[i].live) continue;
+        live = 1;
+        double c[3], r[2];
+        sweep_edge_at(&edges[i], x, c);
+        sweep_roots(c, r);
+        /* Its roots in (0, 1), in order; a missing one is 1, making its pieces empty. */
+        double u = r[0] > 0.0 && r[0] < 1.0 ? r[0] : 1.0, v = r[1] > 0.0 && r[1] < 1.0 ? r[1] : 1.0;
+        double r1 = min2(u, v), r2 = max2(u, v);
+        double m[3] = {0.5 * r1, 0.5 * (r1 + r2), 0.5 * (r2 + 1.0)};
+        int pos[3];
+        for (int k = 0; k < 3; k++) pos[k] = (c[2] * m[k] + c[1]) * m[k] + c[0] > 0.0;
+        sweep_allow(pos[0], pos[1], pos[2], r1, r2, &lo_p, &hi_p, hole_p, &holes_p);
+        sweep_allow(!pos[0], !pos[1], !pos[2], r1, r2, &lo_n, &hi_n, hole_n, &holes_n);
+        if (!(hi_p > lo_p) && !(hi_n > lo_n)) return; /* x is in no P(t) */
+    }
+    if (!live) return;
+    /* More than one hole in T+ or T− (rare: x near several edges of a turning polygon):
+     * the general walk over all roots. */
+    if (holes_p > 1 || holes_n > 1) {
+        sweep_coverage_pieces(x, edges, n, i0, i1);
+        return;
+    }
+    double mp[2], mn[2];
+    sweep_span_moments(lo_p, hi_p, hole_p, holes_p, mp);
+    sweep_span_moments(lo_n, hi_n, hole_n, holes_n, mn);
+    *i0 = mp[0] + mn[0];
+    *i1 = mp[1] + mn[1];
+}
+
+void sweep_edges_build(const double (*pa)[2], const double (*pb)[2], int n, double tol,
+                       sweep_edge *edges)
+{
+    if (n < 1 || n > SWEEP_MAX_VERTICES) return;
+    double reach = sweep_reach(pa, pb, n);
+    for (int i = 0; i < n; i++) sweep_edge_affine(pa, pb, n, i, tol, reach, &edges[i]);
+}
+
+void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                        double tol, double *i0, double *i1)
+{
+    *i0 = *i1 = 0.0;
+    if (n < 3 || n > SWEEP_MAX_VERTICES) return;
+    if (!isfinite(tol)) return;
+    sweep_edge edges[SWEEP_MAX_VERTICES];
+    sweep_edges_build(pa, pb, n, tol, edges);
+    sweep_coverage_edges(x, edges, n, i0, i1);
 }
 
 void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,

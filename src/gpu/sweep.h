@@ -33,10 +33,6 @@
 /* Largest vertex count a sweep polygon may have; the GLSL twin bounds its loops with it.
  * Functions given n outside [1, SWEEP_MAX_VERTICES] (or [3, …] where stated) return zeros. Must equal SWEEP_MAX_VERTICES in shaders/sweep.glsl (a test checks). */
 #define SWEEP_MAX_VERTICES 64
-/* Sweeps of at most this many vertices keep their edge functions at x between the passes of
- * sweep_coverage. Must equal SWEEP_CACHED_EDGES in shaders/sweep.glsl (a test checks). */
-#define SWEEP_CACHED_EDGES 8
-
 /* Two consecutive vertices no farther apart (∞-norm) than SWEEP_COINCIDENT_REL · sweep_extent() in both P_a and
  * P_b form a degenerate edge: its edge function is rounding noise and must not exclude points,
  * so sweep_coverage skips it. ~1e4 machine epsilons (double here; the float twin uses 1e-6). */
@@ -88,25 +84,61 @@ int sweep_weights(double phi_a, double phi_b, const double coef[3], double *omeg
 
 /* Exact i0 = ∫_T (1 − t) dt and i1 = ∫_T t dt for T = { t in [0, 1] : x in P(t) }; both lie in
  * [0, 1/2], i0 + i1 = |T|. Each edge function e_i(t) = cross(V_{i+1}(t) − V_i(t), x − V_i(t))
- * is a quadratic in t; x in P(t) iff the e_i(t) that are not zero all have one sign (and at
- * least one is not zero): this holds for convex P(t) of either orientation, because
- * Σ_i e_i(t) = 2 A(t) for every x. T is cut at the roots in (0, 1) of all edge functions
- * (stable quadratic roots), and each piece is tested at its midpoint. Degenerate edges
- * (SWEEP_COINCIDENT_REL) are skipped. Bounded work: at most 2n + 2 passes over the n edges
- * (R + 2 for R edge roots in (0, 1), typically 2), no arrays but a fixed cache of
- * SWEEP_CACHED_EDGES edges, no recursion — the GPU form.
+ * is a quadratic in t; x in P(t) iff the e_i(t) all have one sign: this holds for convex P(t)
+ * of either orientation, because Σ_i e_i(t) = 2 A(t) for every x. Degenerate edges
+ * (SWEEP_COINCIDENT_REL) are skipped. sweep_coverage_edges does the work, from the edges of
+ * sweep_edges_build; see there.
  * n < 3 or n > SWEEP_MAX_VERTICES, an infinite vertex, or a NaN x gives (0, 0); a NaN vertex
  * gives some finite value; no NaN or Inf comes out for any input.
  * The float twin agrees with this to |Δ| ~1e-6 (99% of points) and ~1e-5 (worst, near an
- * edge's tangency to x), measured by tests/sweep/test_sweep_glsl.c on float-rounded inputs. */
+ * edge's tangency to x), measured by tests/gpu/test_sweep_gpu.c on float-rounded inputs. */
 void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
                     double *i0, double *i1);
 /* The length below which an edge counts as degenerate: SWEEP_COINCIDENT_REL · sweep_extent. */
 double sweep_tolerance(const double (*pa)[2], const double (*pb)[2], int n);
-/* sweep_coverage with tol = sweep_tolerance(pa, pb, n) made by the caller, once per sweep
- * (the GPU's compute pass stores it in the draw record). */
+/* sweep_coverage with tol = sweep_tolerance(pa, pb, n) made by the caller, once per sweep. */
 void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
                         double tol, double *i0, double *i1);
+
+/* Edge i of a sweep as an affine function of the plane point x, formed once per sweep (the
+ * GPU's compute pass stores them; each fragment evaluates them): its edge function at x is
+ * c0 + c1 t + c2 t² with c = k + x_x (g[0], g[1], 0) + x_y (g[2], g[3], 0), divided by a
+ * per-edge scale (only its sign and roots matter). live = 0 marks a degenerate edge, to skip.
+ * Coordinates are relative to the sweep's frame: the affine form loses ~|V| · 1e-16 (1e-7 in
+ * float) of position to cancellation, so that frame's origin should be near the sweep. */
+typedef struct {
+    double k[3];
+    double g[4];
+    int live;
+} sweep_edge;
+
+/* The largest |V|∞ over the vertices of P_a and P_b: the reach of the sweep from its frame's
+ * origin, which scales the affine edges. */
+double sweep_reach(const double (*pa)[2], const double (*pb)[2], int n);
+/* Edge i (edges shorter than tol in both polygons are degenerate), scaled with reach. */
+void sweep_edge_affine(const double (*pa)[2], const double (*pb)[2], int n, int i, double tol,
+                       double reach, sweep_edge *e);
+/* Edge e's quadratic in t at x: c[0] + c[1] t + c[2] t². */
+void sweep_edge_at(const sweep_edge *e, const double x[2], double c[3]);
+/* All n edges of a sweep, with reach = sweep_reach: edges[0 .. n − 1]. */
+void sweep_edges_build(const double (*pa)[2], const double (*pb)[2], int n, double tol,
+                       sweep_edge *edges);
+
+/* (i0, i1) at x from a sweep's edges, in one pass over them: per orientation (all e_i > 0,
+ * or all <= 0), each edge allows the pieces of [0, 1] between its own roots (stable quadratic
+ * roots) where it has that sign, each piece tested at its midpoint. That is an interval, or
+ * [0, 1] with one hole when the edge is negative only between its roots; T± is the
+ * intersection: an interval less the holes. With more than one hole in T+ or T− (x near
+ * several edges of a turning polygon; rare) it calls sweep_coverage_pieces. Bounded work,
+ * no arrays, no recursion — the GPU form. A NaN or infinite x gives (0, 0). */
+void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, double *i0,
+                          double *i1);
+/* The general form of sweep_coverage_edges: [0, 1] cut at the roots in (0, 1) of all edge
+ * functions, each piece tested at its midpoint (inside iff the edges that are not zero there
+ * all have one sign). At most 2n + 2 passes over the n edges (R + 2 for R edge roots in
+ * (0, 1)). Equal to sweep_coverage_edges but at points where an edge function is exactly 0. */
+void sweep_coverage_pieces(const double x[2], const sweep_edge *edges, int n, double *i0,
+                           double *i1);
 
 /* The reference for tests: the midpoint rule over t with `steps` samples, each a
  * point-in-polygon test (sweep_point_in_polygon) of x against P(t). Error ≤ (number of
@@ -132,7 +164,7 @@ double sweep_polygon_area(const double (*p)[2], int n);
 /* Point of sample `sample` in pixel (px, py), as offsets in [0, 1)²: one cell of a 2 × 2
  * stratification (the whole pixel when samples is 1) at a position hashed from the pixel and
  * the sample — where the fragment shader evaluates the larger sweeps (their hulls are drawn
- * grown by 1.5 pixels so every pixel they touch is shaded whole). */
+ * grown so every sample whose point is in the sweep is shaded, gpu_render.c). */
 void sweep_jitter(uint32_t px, uint32_t py, uint32_t sample, uint32_t samples, double out[2]);
 
 /* Area of convex polygon p (either orientation, repeated vertices allowed, n ≤

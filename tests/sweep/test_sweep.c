@@ -390,7 +390,87 @@ static void test_robust(void)
     CHECK(i0 == 0.0 && i1 == 0.0);
 }
 
-/* The GLSL twin must use the same vertex bound and edge cache size. */
+/* e_i(t) = cross(V_{i+1}(t) − V_i(t), x − V_i(t)), straight from the vertices. */
+static double edge_at(const sweep_case *s, int i, const double x[2], double t)
+{
+    int j = (i + 1) % s->n;
+    double vi[2], vj[2];
+    for (int c = 0; c < 2; c++) {
+        vi[c] = (1 - t) * s->a[i][c] + t * s->b[i][c];
+        vj[c] = (1 - t) * s->a[j][c] + t * s->b[j][c];
+    }
+    return (vj[0] - vi[0]) * (x[1] - vi[1]) - (vj[1] - vi[1]) * (x[0] - vi[0]);
+}
+
+/* The most edges that are, for one sign, of that sign at t = 0 and t = 1 but not somewhere
+ * between: each is a hole in the t-interval that orientation allows. */
+static int count_holes(const sweep_case *s, const double x[2])
+{
+    int most = 0;
+    for (int sign = -1; sign <= 1; sign += 2) {
+        int holes = 0;
+        for (int i = 0; i < s->n; i++) {
+            if (!(sign * edge_at(s, i, x, 0.0) > 0 && sign * edge_at(s, i, x, 1.0) > 0)) continue;
+            for (int k = 1; k < 1000; k++)
+                if (sign * edge_at(s, i, x, k / 1000.0) < 0) {
+                    holes++;
+                    break;
+                }
+        }
+        most = holes > most ? holes : most;
+    }
+    return most;
+}
+
+/* The one-pass coverage against the general walk over all roots (they differ only where an
+ * edge function is exactly 0), on every random case; and both against the brute force on a
+ * square whose vertices each move to the next corner, so that P(t) turns by 90° through a
+ * smaller diamond: near its corners x is left behind by two edges at once — two holes, the
+ * case the one-pass form hands to the walk. */
+static void test_one_pass(void)
+{
+    double worst = 0.0;
+    for (int kind = 0; kind < KIND_COUNT; kind++)
+        for (int r = 0; r < 24; r++) {
+            sweep_case s;
+            make_case(&s, (sweep_kind)kind);
+            sweep_edge edges[SWEEP_MAX_VERTICES];
+            sweep_edges_build(CONST2(s.a), CONST2(s.b), s.n,
+                              sweep_tolerance(CONST2(s.a), CONST2(s.b), s.n), edges);
+            for (int k = 0; k < 20; k++) {
+                double x[2], e0, e1, p0, p1;
+                pick_point(&s, k, x);
+                sweep_coverage_edges(x, edges, s.n, &e0, &e1);
+                sweep_coverage_pieces(x, edges, s.n, &p0, &p1);
+                worst = fmax(worst, fmax(fabs(e0 - p0), fabs(e1 - p1)));
+            }
+        }
+    printf("one pass vs walk over all roots: worst |Δ| %.2e\n", worst);
+    CHECK(worst <= 1e-12);
+
+    sweep_case sq = {.n = 4};
+    const double corner[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (int i = 0; i < 4; i++)
+        for (int c = 0; c < 2; c++) {
+            sq.a[i][c] = corner[i][c];
+            sq.b[i][c] = corner[(i + 1) % 4][c];
+        }
+    int two_holes = 0, fails = 0;
+    for (int gy = 0; gy < 25; gy++)
+        for (int gx = 0; gx < 25; gx++) {
+            double x[2] = {-0.99 + 1.98 * gx / 24.0 + 1e-3, -0.99 + 1.98 * gy / 24.0 + 2e-3};
+            double i0, i1, b0, b1;
+            two_holes += count_holes(&sq, x) >= 2;
+            sweep_coverage(x, CONST2(sq.a), CONST2(sq.b), sq.n, &i0, &i1);
+            sweep_coverage_brute(x, CONST2(sq.a), CONST2(sq.b), sq.n, BRUTE_STEPS, &b0, &b1);
+            if (!near_cover(i0, b0) || !near_cover(i1, b1)) fails++;
+        }
+    printf("turning square: %d of 625 points with two holes\n", two_holes);
+    CHECK(two_holes > 20);
+    CHECK(fails == 0);
+}
+
+/* The GLSL twin must use the same vertex bound. */
 static void test_glsl_constants(const char *shader_dir)
 {
     char path[1024], line[256];
@@ -404,13 +484,10 @@ static void test_glsl_constants(const char *shader_dir)
         if (sscanf(line, "#define SWEEP_MAX_VERTICES %d", &v) == 1) {
             found |= 1;
             CHECK(v == SWEEP_MAX_VERTICES);
-        } else if (sscanf(line, "#define SWEEP_CACHED_EDGES %d", &v) == 1) {
-            found |= 2;
-            CHECK(v == SWEEP_CACHED_EDGES);
         }
     }
     fclose(f);
-    CHECK(found == 3);
+    CHECK(found == 1);
 }
 
 static double now_ns(void)
@@ -497,6 +574,7 @@ int main(int argc, char **argv)
     }
     test_area_quadratic();
     test_coverage_brute();
+    test_one_pass();
     test_noisy_repeats();
     test_translation_exact();
     test_exact_cases();
