@@ -24,9 +24,6 @@ vec2 g_origin;
 #define SWEEP_VERTEX_B(i) (plane[g_pb + (i)] - g_origin)
 // The edges the compute pass formed for this sweep (sweeps.comp, write_edges).
 #define SWEEP_EDGE(i) sweep_edge(edges[g_edges + 2u * (i)], edges[g_edges + 2u * (i) + 1u])
-#ifdef CAUSTIC_PER_PIXEL
-#define SWEEP_BOX_AREA
-#endif
 #include "sweep.glsl"
 
 #ifdef CAUSTIC_PER_PIXEL

@@ -12,7 +12,6 @@ layout(location = 0) out vec4 out_colour;
 vec2 g_origin;
 #define SWEEP_VERTEX_A(i) (shadow[i] - g_origin)
 #define SWEEP_VERTEX_B(i) (shadow[i] - g_origin)
-#define SWEEP_BOX_AREA
 #include "sweep.glsl"
 
 // Fraction of the pixel [lo, hi] inside the shadow: 0 or 1 when the pixel lies wholly on one

@@ -327,75 +327,43 @@ vec2 sweep_jitter(uvec2 pixel, uint sample_id, uint samples)
     return (cell + u) * 0.5;
 }
 
-#ifdef SWEEP_BOX_AREA // only where it is used: its state would cost every shader
-// Area of the convex polygon P(t) = lerp(A, B, t) inside the box [lo, hi]; the twin of
-// sweep_polygon_box_area in sweep.c. The same Sutherland–Hodgman clip by the box's four sides,
-// streamed: each stage passes its output vertices straight to the next and the last stage
-// sums the shoelace, so no vertex array is kept (private arrays make shader compilers slow).
-vec2 sweep_box_lo, sweep_box_hi, sweep_clip_first[5], sweep_clip_prev[5];
-bool sweep_clip_started[5];
-float sweep_clip_area;
-
-float sweep_clip_dist(int k, vec2 p)
+// ∫_0^1 (clamp(y(s), lo, hi) − lo) ds for y(s) linear from ya to yb; the twin of
+// sweep_clamped_mean in sweep.c.
+float sweep_clamped_mean(float ya, float yb, float lo, float hi)
 {
-    return k == 0 ? p.x - sweep_box_lo.x : k == 1 ? sweep_box_hi.x - p.x
-         : k == 2 ? p.y - sweep_box_lo.y : sweep_box_hi.y - p.y;
+    float u = min(ya, yb), v = max(ya, yb);
+    if (v <= lo) return 0.0;
+    if (u >= hi) return hi - lo;
+    if (!(v > u)) return u - lo;
+    float p = max(u, lo), q = min(v, hi), inv = 1.0 / (v - u);
+    return (q - p) * inv * (0.5 * (p + q) - lo) + (v - q) * inv * (hi - lo);
 }
 
-void sweep_clip_sink(vec2 p)
+// Edge a → b's signed share of the area of polygon ∩ box [lo, hi] (sweep_edge_box_share).
+float sweep_edge_box_share(vec2 a, vec2 b, vec2 lo, vec2 hi)
 {
-    if (!sweep_clip_started[4]) {
-        sweep_clip_started[4] = true;
-        sweep_clip_first[4] = p;
-    } else {
-        sweep_clip_area += sweep_cross2(sweep_clip_prev[4] - sweep_clip_first[4], p - sweep_clip_first[4]);
-    }
-    sweep_clip_prev[4] = p;
+    float xa = clamp(a.x, lo.x, hi.x), xb = clamp(b.x, lo.x, hi.x);
+    if (!(xa != xb)) return 0.0;
+    float inv = 1.0 / (b.x - a.x), dy = b.y - a.y;
+    float ya = a.y + dy * ((xa - a.x) * inv), yb = a.y + dy * ((xb - a.x) * inv);
+    return (xb - xa) * sweep_clamped_mean(ya, yb, lo.y, hi.y);
 }
 
-// Stage K takes a vertex p of its input polygon and emits the clipped vertices to NEXT.
-#define SWEEP_CLIP_STAGE(K, NEXT)                                                              \
-    void sweep_clip_stage##K(vec2 p)                                                           \
-    {                                                                                          \
-        float db = sweep_clip_dist(K, p);                                                      \
-        if (sweep_clip_started[K]) {                                                           \
-            vec2 a = sweep_clip_prev[K];                                                       \
-            float da = sweep_clip_dist(K, a);                                                  \
-            if ((da >= 0.0) != (db >= 0.0)) NEXT(a + (da / (da - db)) * (p - a));             \
-        } else {                                                                               \
-            sweep_clip_started[K] = true;                                                      \
-            sweep_clip_first[K] = p;                                                           \
-        }                                                                                      \
-        if (db >= 0.0) NEXT(p);                                                                \
-        sweep_clip_prev[K] = p;                                                                \
-    }                                                                                          \
-    void sweep_clip_close##K()                                                                 \
-    {                                                                                          \
-        if (!sweep_clip_started[K]) return;                                                    \
-        vec2 a = sweep_clip_prev[K], b = sweep_clip_first[K];                                  \
-        float da = sweep_clip_dist(K, a), db = sweep_clip_dist(K, b);                          \
-        if ((da >= 0.0) != (db >= 0.0)) NEXT(a + (da / (da - db)) * (b - a));                 \
-    }
-SWEEP_CLIP_STAGE(3, sweep_clip_sink)
-SWEEP_CLIP_STAGE(2, sweep_clip_stage3)
-SWEEP_CLIP_STAGE(1, sweep_clip_stage2)
-SWEEP_CLIP_STAGE(0, sweep_clip_stage1)
-
+// Area of the convex polygon P(t) = lerp(A, B, t) inside the box [lo, hi]: the sum of its
+// edges' shares; the twin of sweep_polygon_box_area in sweep.c.
 float sweep_polygon_box_area(float t, uint n, vec2 lo, vec2 hi)
 {
     if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return 0.0;
-    sweep_box_lo = lo;
-    sweep_box_hi = hi;
-    for (int k = 0; k < 5; k++) sweep_clip_started[k] = false;
-    sweep_clip_area = 0.0;
-    for (uint i = 0u; i < n; i++) sweep_clip_stage0(mix(SWEEP_VERTEX_A(i), SWEEP_VERTEX_B(i), t));
-    sweep_clip_close0();
-    sweep_clip_close1();
-    sweep_clip_close2();
-    sweep_clip_close3();
-    return abs(0.5 * sweep_clip_area);
+    vec2 first = mix(SWEEP_VERTEX_A(0u), SWEEP_VERTEX_B(0u), t), prev = first;
+    float sum = 0.0;
+    for (uint i = 1u; i < n; i++) {
+        vec2 q = mix(SWEEP_VERTEX_A(i), SWEEP_VERTEX_B(i), t);
+        sum += sweep_edge_box_share(prev, q, lo, hi);
+        prev = q;
+    }
+    sum += sweep_edge_box_share(prev, first, lo, hi);
+    float area = abs(sum);
+    return area < 3.0e38 ? area : 0.0;
 }
-
-#endif // SWEEP_BOX_AREA
 
 #endif

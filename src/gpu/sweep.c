@@ -377,38 +377,43 @@ void sweep_jitter(uint32_t px, uint32_t py, uint32_t sample, uint32_t samples, d
     out[1] = ((double)((sample >> 1) & 1u) + v) * 0.5;
 }
 
-/* One Sutherland–Hodgman pass: keeps the part of in[0..n) with sign·(x[axis] − bound) ≥ 0. */
-static int clip_axis(const double (*in)[2], int n, int axis, double bound, double sign,
-                     double (*out)[2])
+/* ∫_0^1 (clamp(y(s), lo, hi) − lo) ds for y(s) linear from ya to yb: the parts of [ya, yb]
+ * below lo, within [lo, hi] and above hi, each integrated exactly, as fractions of its length
+ * (so a nearly level edge loses no digits). */
+static double sweep_clamped_mean(double ya, double yb, double lo, double hi)
 {
-    int m = 0;
-    for (int i = 0; i < n; i++) {
-        const double *a = in[i], *b = in[i + 1 < n ? i + 1 : 0];
-        double da = sign * (a[axis] - bound), db = sign * (b[axis] - bound);
-        if (da >= 0.0) {
-            out[m][0] = a[0], out[m][1] = a[1];
-            m++;
-        }
-        if ((da >= 0.0) != (db >= 0.0)) {
-            double t = da / (da - db);
-            out[m][0] = a[0] + t * (b[0] - a[0]);
-            out[m][1] = a[1] + t * (b[1] - a[1]);
-            m++;
-        }
-    }
-    return m;
+    double u = min2(ya, yb), v = max2(ya, yb);
+    if (v <= lo) return 0.0;
+    if (u >= hi) return hi - lo;
+    if (!(v > u)) return u - lo;
+    double p = max2(u, lo), q = min2(v, hi), inv = 1.0 / (v - u);
+    return (q - p) * inv * (0.5 * (p + q) - lo) + (v - q) * inv * (hi - lo);
+}
+
+/* Edge a → b's share of the area of polygon ∩ box: the integral over its x-range within
+ * [lo.x, hi.x] of clamp(y, lo.y, hi.y) − lo.y, signed by the edge's direction. Over a
+ * closed polygon the shares sum to −(signed area of polygon ∩ box) (Green's theorem: each
+ * column of the box meets the polygon's lower chain going one way and its upper chain the
+ * other), whatever the polygon's shape. */
+static double sweep_edge_box_share(const double a[2], const double b[2], const double lo[2],
+                                   const double hi[2])
+{
+    double xa = min2(max2(a[0], lo[0]), hi[0]), xb = min2(max2(b[0], lo[0]), hi[0]);
+    if (!(xa != xb)) return 0.0;
+    double inv = 1.0 / (b[0] - a[0]), dy = b[1] - a[1];
+    double ya = a[1] + dy * ((xa - a[0]) * inv), yb = a[1] + dy * ((xb - a[0]) * inv);
+    return (xb - xa) * sweep_clamped_mean(ya, yb, lo[1], hi[1]);
 }
 
 double sweep_polygon_box_area(const double (*p)[2], int n, const double lo[2], const double hi[2])
 {
-    double buf[2][SWEEP_MAX_VERTICES + 4][2];
     if (n < 3 || n > SWEEP_MAX_VERTICES)
         return 0.0;
-    int m = clip_axis(p, n, 0, lo[0], 1.0, buf[0]);
-    m = clip_axis((const double(*)[2])buf[0], m, 0, hi[0], -1.0, buf[1]);
-    m = clip_axis((const double(*)[2])buf[1], m, 1, lo[1], 1.0, buf[0]);
-    m = clip_axis((const double(*)[2])buf[0], m, 1, hi[1], -1.0, buf[1]);
-    return m >= 3 ? fabs(sweep_polygon_area((const double(*)[2])buf[1], m)) : 0.0;
+    double sum = 0.0;
+    for (int i = 0; i < n; i++)
+        sum += sweep_edge_box_share(p[i], p[i + 1 < n ? i + 1 : 0], lo, hi);
+    double area = fabs(sum);
+    return area < INFINITY ? area : 0.0;
 }
 
 void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,

@@ -167,11 +167,12 @@ double sweep_polygon_area(const double (*p)[2], int n);
  * grown so every sample whose point is in the sweep is shaded, gpu_render.c). */
 void sweep_jitter(uint32_t px, uint32_t py, uint32_t sample, uint32_t samples, double out[2]);
 
-/* Area of convex polygon p (either orientation, repeated vertices allowed, n ≤
- * SWEEP_MAX_VERTICES) inside the box [lo, hi]: p clipped by the box's four sides
- * (Sutherland–Hodgman), then the shoelace. Summed over the pixels of an image that covers p it
- * is p's area, so a flat polygon deposited with this coverage keeps its energy exactly, however
- * small or thin it is against the pixels. */
+/* Area of polygon p (closed and simple, either orientation, repeated vertices allowed, n ≤
+ * SWEEP_MAX_VERTICES) inside the box [lo, hi], with no clipping: by Green's theorem, the sum
+ * over its edges of ∫ (clamp(y, lo_y, hi_y) − lo_y) dx over each edge's x-range within
+ * [lo_x, hi_x], each in closed form. Summed over the pixels of an image that covers p it is p's
+ * area, so a flat polygon deposited with this coverage keeps its energy exactly, however small
+ * or thin it is against the pixels. A non-finite result is 0. */
 double sweep_polygon_box_area(const double (*p)[2], int n, const double lo[2], const double hi[2]);
 
 #endif

@@ -1,5 +1,6 @@
 /* The on-screen readout and help, per-frame timings as JSON, and the benchmark. */
 #include <stdio.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -159,13 +160,14 @@ static int compare_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static double median_frame_ms(const view_app *app, long first, long end)
+/* The median over frames [first, end) of the timing field at byte offset `field`. */
+static double median_ms(const view_app *app, long first, long end, size_t field)
 {
     double v[256];
     int n = 0;
     for (long k = 0; k < app->timing_count && n < 256; k++)
         if (app->timings[k].frame >= first && app->timings[k].frame < end)
-            v[n++] = app->timings[k].frame_ms;
+            memcpy(&v[n++], (const char *)&app->timings[k] + field, sizeof v[0]);
     if (n == 0)
         return 0.0;
     qsort(v, (size_t)n, sizeof v[0], compare_double);
@@ -186,10 +188,21 @@ void view_bench_report(const view_app *app)
     json_kv_int(&w, "depth", app->set.depth);
     json_kv_string(&w, "mode", view_mode_name(app->set.integrate));
     json_kv_bool(&w, "vsync", app->desc.vsync);
-    json_kv_number(&w, "orbit_median_ms", median_frame_ms(app, ORBIT_START, LIGHT_START));
-    json_kv_number(&w, "light_median_ms", median_frame_ms(app, LIGHT_START, IDLE_START));
-    json_kv_number(&w, "idle_median_ms", median_frame_ms(app, IDLE_START, REDRAW_START));
-    json_kv_number(&w, "redraw_median_ms", median_frame_ms(app, REDRAW_START, BENCH_END));
+    size_t frame = offsetof(view_timing, frame_ms);
+    json_kv_number(&w, "orbit_median_ms", median_ms(app, ORBIT_START, LIGHT_START, frame));
+    json_kv_number(&w, "light_median_ms", median_ms(app, LIGHT_START, IDLE_START, frame));
+    /* what a light frame is made of: the trace, the preview's integration (wall and GPU
+     * time), and the view pass's GPU time */
+    json_kv_number(&w, "light_trace_median_ms",
+                   median_ms(app, LIGHT_START, IDLE_START, offsetof(view_timing, trace_ms)));
+    json_kv_number(&w, "light_plane_median_ms",
+                   median_ms(app, LIGHT_START, IDLE_START, offsetof(view_timing, plane_ms)));
+    json_kv_number(&w, "light_plane_gpu_median_ms",
+                   median_ms(app, LIGHT_START, IDLE_START, offsetof(view_timing, plane_gpu_ms)));
+    json_kv_number(&w, "light_view_gpu_median_ms",
+                   median_ms(app, LIGHT_START, IDLE_START, offsetof(view_timing, view_gpu_ms)));
+    json_kv_number(&w, "idle_median_ms", median_ms(app, IDLE_START, REDRAW_START, frame));
+    json_kv_number(&w, "redraw_median_ms", median_ms(app, REDRAW_START, BENCH_END, frame));
     json_object_end(&w);
     json_finish(&w);
     fputc('\n', stdout);
