@@ -12,6 +12,7 @@ shader_sources = [
   'direct.frag',
   'view_plane.vert',
   'view_plane.frag',
+  'view_plane_direct.frag',
   'view_gem.vert',
   'view_gem.frag',
   'view_edge.frag',

@@ -10,6 +10,7 @@
 #include "view_gem.frag.h"
 #include "view_gem.vert.h"
 #include "view_plane.frag.h"
+#include "view_plane_direct.frag.h"
 #include "view_plane.vert.h"
 #include "view_text.frag.h"
 #include "view_text.vert.h"
@@ -226,7 +227,9 @@ static cx_status create_pipelines(const vk_context *ctx, view_gpu *g, VkFormat d
     const VkPrimitiveTopology tris = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
     const pipeline_desc descs[] = {
         {CODE(view_plane_vert_spv), CODE(view_plane_frag_spv), tris, VK_CULL_MODE_NONE, true,
-         false, VERTICES_NONE, "view plane"},
+         false, VERTICES_NONE, "view plane, caustic"},
+        {CODE(view_plane_vert_spv), CODE(view_plane_direct_frag_spv), tris, VK_CULL_MODE_NONE,
+         true, false, VERTICES_NONE, "view plane, direct light"},
         {CODE(view_gem_vert_spv), CODE(view_gem_frag_spv), tris, VK_CULL_MODE_FRONT_BIT, false,
          true, VERTICES_MESH, "view gem, back faces"},
         {CODE(view_gem_vert_spv), CODE(view_gem_frag_spv), tris, VK_CULL_MODE_BACK_BIT, false,
@@ -236,7 +239,8 @@ static cx_status create_pipelines(const vk_context *ctx, view_gpu *g, VkFormat d
         {CODE(view_text_vert_spv), CODE(view_text_frag_spv), tris, VK_CULL_MODE_NONE, false,
          true, VERTICES_TEXT, "view overlay"},
     };
-    VkPipeline *outs[] = {&g->plane, &g->gem_back, &g->gem_front, &g->edges, &g->overlay};
+    VkPipeline *outs[] = {&g->plane,     &g->plane_direct, &g->gem_back,
+                          &g->gem_front, &g->edges,        &g->overlay};
     for (size_t k = 0; k < sizeof descs / sizeof descs[0]; k++)
         if (create_pipeline(ctx, g, depth, &descs[k], outs[k], d) != CX_OK)
             return d->status;
@@ -331,7 +335,8 @@ void view_gpu_destroy(const vk_context *ctx, view_gpu *g)
     if (!ctx->device)
         return;
     vkDeviceWaitIdle(ctx->device);
-    VkPipeline pipelines[] = {g->overlay, g->edges, g->gem_front, g->gem_back, g->plane};
+    VkPipeline pipelines[] = {g->overlay,  g->edges, g->gem_front,
+                              g->gem_back, g->plane, g->plane_direct};
     for (size_t k = 0; k < sizeof pipelines / sizeof pipelines[0]; k++)
         if (pipelines[k])
             vkDestroyPipeline(ctx->device, pipelines[k], NULL);

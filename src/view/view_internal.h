@@ -131,7 +131,7 @@ typedef struct view_gpu {
     VkPipelineLayout layout;
     VkDescriptorPool pool;
     VkSampler sampler;
-    VkPipeline plane, gem_back, gem_front, edges, overlay;
+    VkPipeline plane, plane_direct, gem_back, gem_front, edges, overlay;
     vk_buffer mesh;         /* gem triangles then edge lines, view_vertex */
     long triangle_vertices, edge_vertices;
     vk_buffer screenshot;   /* read-back of one swapchain image */

@@ -190,6 +190,8 @@ void view_bench_report(const view_app *app)
     json_kv_bool(&w, "vsync", app->desc.vsync);
     size_t frame = offsetof(view_timing, frame_ms);
     json_kv_number(&w, "orbit_median_ms", median_ms(app, ORBIT_START, LIGHT_START, frame));
+    json_kv_number(&w, "orbit_view_gpu_median_ms",
+                   median_ms(app, ORBIT_START, LIGHT_START, offsetof(view_timing, view_gpu_ms)));
     json_kv_number(&w, "light_median_ms", median_ms(app, LIGHT_START, IDLE_START, frame));
     /* what a light frame is made of: the trace, the preview's integration (wall and GPU
      * time), and the view pass's GPU time */
