@@ -285,6 +285,23 @@ static void measure_fps(view_app *app)
     app->last_draw_s = t;
 }
 
+/* Whether the plane can hide part of a caster: unless the eye and every caster vertex lie
+ * strictly on one side of it (then no line of sight to a caster crosses the plane, and the
+ * plane, drawn first, can skip the depth test and its writes). */
+static bool plane_can_occlude(const view_app *app, const view_frame *fr)
+{
+    const scene *s = &app->world.scene;
+    vec3 eye = vec3_make(fr->eye[0], fr->eye[1], fr->eye[2]);
+    double side = vec3_dot(s->plane.normal, eye) - s->plane.d;
+    for (int c = 0; c < s->caster_count; c++) {
+        const scene_polyhedron *p = &s->casters[c].poly;
+        for (int v = 0; v < p->vertex_count; v++)
+            if (!(side * (vec3_dot(s->plane.normal, p->vertices[v]) - s->plane.d) > 0.0))
+                return true;
+    }
+    return !(side != 0.0);
+}
+
 static cx_status draw(view_app *app, view_timing *t, cx_diag *d)
 {
     bool drawable = true;
@@ -297,7 +314,10 @@ static cx_status draw(view_app *app, view_timing *t, cx_diag *d)
     view_overlay(app);
     view_frame fr;
     fill_frame(app, &fr);
-    view_draw desc = {.frame = &fr, .gem = !app->set.gem_off, .screenshot = app->want_screenshot};
+    view_draw desc = {.frame = &fr,
+                      .gem = !app->set.gem_off,
+                      .screenshot = app->want_screenshot,
+                      .plane_depth = plane_can_occlude(app, &fr)};
     VkResult present;
     if (view_draw_frame(&app->ctx, &app->g, &app->sc, &desc, &present, d) != CX_OK)
         return d->status;

@@ -69,11 +69,18 @@ static void record_scene(VkCommandBuffer cmd, const view_gpu *g, const vk_swapch
                             0, NULL);
     /* The plane's 3 × 3 cells (view_plane.vert): the eight around the extent, then the
      * extent with the caustic. */
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, g->plane_direct);
-    vkCmdDraw(cmd, 24, 1, 0, 0);
-    vkCmdDraw(cmd, 24, 1, 30, 0);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, g->plane);
-    vkCmdDraw(cmd, 6, 1, 24, 0);
+    VkPipeline plane[2] = {g->plane_direct, g->plane};
+    for (int k = 0; k < 2; k++) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, plane[k]);
+        vkCmdSetDepthTestEnable(cmd, desc->plane_depth ? VK_TRUE : VK_FALSE);
+        vkCmdSetDepthWriteEnable(cmd, desc->plane_depth ? VK_TRUE : VK_FALSE);
+        if (k == 0) {
+            vkCmdDraw(cmd, 24, 1, 0, 0);
+            vkCmdDraw(cmd, 24, 1, 30, 0);
+        } else {
+            vkCmdDraw(cmd, 6, 1, 24, 0);
+        }
+    }
     VkDeviceSize offset = 0;
     if (desc->gem && g->mesh.buffer && g->triangle_vertices > 0) {
         vkCmdBindVertexBuffers(cmd, 0, 1, &g->mesh.buffer, &offset);

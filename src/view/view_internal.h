@@ -165,6 +165,7 @@ void view_gpu_present(const vk_context *ctx, view_gpu *g, const vk_swapchain *sc
 typedef struct view_draw {
     const view_frame *frame;
     bool gem, screenshot;
+    bool plane_depth; /* the plane takes part in the depth test (it can hide part of the gem) */
 } view_draw;
 
 /* Records and submits one frame into the swapchain of the current slot (view_gpu_next
