@@ -102,8 +102,9 @@ void view_world_free(view_world *w);
 void view_world_pose(view_world *w, const view_settings *s);
 /* Light azimuth and zenith angle of the scene's light as loaded. */
 void view_world_light_angles(const view_world *w, double *azimuth, double *zenith);
-/* Samples and trace for the settings; on failure trace_ok is false (and d says why). */
-cx_status view_world_trace(view_world *w, const view_settings *s, cx_diag *d);
+/* Samples and trace for the settings, on `threads` threads; on failure trace_ok is false
+ * (and d says why). */
+cx_status view_world_trace(view_world *w, const view_settings *s, int threads, cx_diag *d);
 
 /* ---- GPU side (view_gpu.c, view_draw.c) ----------------------------------------------- */
 
@@ -208,6 +209,7 @@ struct GLFWwindow;
 
 typedef struct view_app {
     view_desc desc;
+    int trace_threads; /* view_trace_threads */
     struct GLFWwindow *window;
     vk_context ctx;
     gpu_renderer plane;

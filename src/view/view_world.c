@@ -193,7 +193,7 @@ static cx_status make_samples(view_world *w, const view_settings *s, cx_diag *d)
     return CX_OK;
 }
 
-cx_status view_world_trace(view_world *w, const view_settings *s, cx_diag *d)
+cx_status view_world_trace(view_world *w, const view_settings *s, int threads, cx_diag *d)
 {
     w->trace_ok = false;
     if (make_samples(w, s, d) != CX_OK)
@@ -204,7 +204,7 @@ cx_status view_world_trace(view_world *w, const view_settings *s, cx_diag *d)
                        .depth = s->depth,
                        .polarization_off = s->polarization_off,
                        .plane_only = true, /* the view shows the plane's caustic only */
-                       .threads = trace_cpu_count()};
+                       .threads = threads};
     double t0 = now_ms();
     cx_status st = trace_run(&desc, &w->trace, d);
     w->trace_ms = now_ms() - t0;
