@@ -18,11 +18,11 @@
  *     sweep_coverage(x, pa, pb, n, &i0, &i1);              // per pixel, on the GPU
  *     deposit = c_a * wa * i0 + c_b * wb * i1;             // ∫∫ over the plane = Φ_a/2 + Φ_b/2
  *
- * Precision: sweep_coverage uses only differences of its inputs (x − V_i, V_{i+1} − V_i),
- * and sweep_area_quadratic works relative to the moving vertex V_0(t), so results do not
- * depend on where the sweep lies. The inputs themselves should still be given in a frame
- * whose origin is near the sweep (the GPU stores float coordinates: a plane point 1e4 m from
- * the origin has only ~1 mm of float resolution left).
+ * Precision: sweep_area_quadratic works relative to the moving vertex V_0(t), so the weights
+ * do not depend on where the sweep lies. sweep_coverage's edge functions are affine in x
+ * (sweep_edge_affine), which costs ~|x| · ε of position to cancellation: give the inputs in a
+ * frame whose origin is near the sweep, as the GPU does (each record has its own origin; float
+ * coordinates 1e4 m from their origin would keep only ~1 mm of resolution).
  *
  * Polygons are `const double (*)[2]`; C needs an explicit cast from `double (*)[2]`. */
 #ifndef CAUSTICS_SWEEP_H
