@@ -370,8 +370,16 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
     trace_pt2 *c = s->clip_a, *spare = s->clip_b;
     int n = m;
     double tol = 1e-12 * max2(hi[0] - lo[0], hi[1] - lo[1]);
+    double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
+    double hx = 0.5 * (hi[0] - lo[0]), hy = 0.5 * (hi[1] - lo[1]);
     for (int j = 0; j < k && n > 0; j++) {
         const double *p0 = s->proj + 2 * idx[j], *p1 = s->proj + 2 * idx[(j + 1) % k];
+        /* A line with the beam's whole bounding box on its inner side keeps the polygon (what
+         * the clip would find vertex by vertex): the box's lowest side value is its centre's
+         * less the half-extents weighted by the line's direction. */
+        double dx = p1[0] - p0[0], dy = p1[1] - p0[1];
+        if (dx * (cy - p0[1]) - dy * (cx - p0[0]) - fabs(dy) * hx - fabs(dx) * hy >= 0.0)
+            continue;
         int kept = trace_clip_halfplane(a, n, p0[0], p0[1], p1[0], p1[1], TRACE_LABEL(event, j),
                                         tol, c);
         if (kept < 0)
