@@ -231,4 +231,23 @@ t, fr = timings("drop_point.json")
 check(t["scene"].endswith("brilliant.gltf") and not fr[2]["retraced"],
       "an untraceable drop was loaded")
 
+# ---- the plane hides what lies beyond it -------------------------------------------------
+# A receiving plane above the gem (whose top is below y = 0.02) stands between the eye and the
+# gem: drawn with or without the gem, the picture must be the same. The viewer skips the
+# plane's depth test only when no line of sight can cross it; skipping it here would draw the
+# gem over the plane.
+for g in ("on", "off"):
+    run([brilliant, "--plane", "y=0.02", "--size", "320x240", "--overlay", "off", "--gem", g,
+         "--frames", "3", "--screenshot", f"beyond_{g}.png"])
+_, _, beyond_on = read_png("beyond_on.png")
+_, _, beyond_off = read_png("beyond_off.png")
+check(beyond_on == beyond_off, "a gem beyond the plane shows through it")
+# And in front of the plane (the default scene), the gem does show.
+for g in ("on", "off"):
+    run([brilliant, "--size", "320x240", "--overlay", "off", "--gem", g, "--frames", "3",
+         "--screenshot", f"front_{g}.png"])
+_, _, front_on = read_png("front_on.png")
+_, _, front_off = read_png("front_off.png")
+check(front_on != front_off, "the gem in front of the plane is not drawn")
+
 finish()
