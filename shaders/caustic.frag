@@ -68,7 +68,7 @@ gpu_sweep record_from_inputs()
     rec.vertex_count = v_fields.y;
     rec.kind = v_fields.z;
     rec.hull_count = rec.exact = 0u;
-    rec.tolerance = 0.0;
+    rec.reserved = 0.0;
     return rec;
 }
 

@@ -214,10 +214,10 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
 // all dead when its tolerance is not finite, so that it covers nothing.
 void write_edges(gpu_sweep rec, uint v)
 {
-    float reach = sweep_reach(v);
-    bool ok = rec.tolerance < 3.0e38;
+    float reach = sweep_reach(v), tol = sweep_tolerance(v);
+    bool ok = tol < 3.0e38;
     for (uint i = 0u; i < v; i++) {
-        sweep_edge e = ok ? sweep_edge_affine(v, i, rec.tolerance, reach)
+        sweep_edge e = ok ? sweep_edge_affine(v, i, tol, reach)
                           : sweep_edge(vec4(0.0), vec4(0.0));
         edges[rec.hull_first + 2u * i] = e.k;
         edges[rec.hull_first + 2u * i + 1u] = e.g;
@@ -291,7 +291,6 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
     g_pa = rec.poly_a = b.plane_first + j * v;
     g_pb = rec.poly_b = g_pa + v;
     g_origin = rec.origin = plane[j > 0u ? g_pa : g_pb];
-    rec.tolerance = sweep_tolerance(v);
     vec4 a = j > 0u ? beams[b.beam_first + j - 1u].colour : vec4(0.0);
     vec4 c = j < last ? beams[b.beam_first + j].colour : vec4(0.0);
     rec.colour_a = vec4(a.rgb, 0.0);
@@ -316,7 +315,7 @@ void main()
     rec.kind = GPU_SWEEP_HULL;
     rec.hull_first = b.hull_first + j * max(2u * v, 4u);
     rec.exact = 0u;
-    rec.tolerance = 0.0;
+    rec.reserved = 0.0;
     bool flat_polygon = pc.mode == GPU_MODE_DISCRETE || b.sample_count == 1u ||
                 (pc.mode == GPU_MODE_ANALYTIC && v > GPU_SWEEP_MAX_VERTICES);
     if (flat_polygon)

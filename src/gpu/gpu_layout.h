@@ -124,7 +124,7 @@ GPU_STRUCT_BEGIN(gpu_sweep)
     GPU_UINT(hull_first);
     GPU_UINT(hull_count);
     GPU_UINT(exact);       /* POLY: 1 = drawn over its grown box, times its exact pixel coverage */
-    GPU_FLOAT(tolerance);  /* HULL: sweep_tolerance of the sweep, made once for its fragments */
+    GPU_FLOAT(reserved);   /* std430 padding to 80 bytes */
 GPU_STRUCT_END(gpu_sweep)
 
 /* Push constants shared by every stage (≤ 128 bytes, the guaranteed minimum). */
