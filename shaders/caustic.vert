@@ -56,8 +56,7 @@ void main()
     bool blend = pc.mode == GPU_MODE_BLEND;
     uint record = blend ? instance / pc.blend_k : instance;
     gpu_sweep rec = sweeps[record];
-    uint corner = uint(gl_VertexIndex) % 3u, triangle = uint(gl_VertexIndex) / 3u;
-    uint index = corner == 0u ? 0u : triangle + corner;
+    uint index = uint(gl_VertexIndex);
     vec2 p;
     float t = 0.0;
     if (rec.kind != GPU_SWEEP_POLY) {

@@ -132,7 +132,7 @@ bool sub_pixel(uint n)
     return all(lessThan(hi - lo, abs(pixel)));
 }
 
-uint fan_vertices(uint n) { return n >= 3u ? 3u * (n - 2u) : 0u; }
+uint fan_vertices(uint n) { return n >= 3u ? n : 0u; }
 
 // True when P_a ∪ P_b fits in a box of at most GPU_EXACT_MAX_PIXELS pixels.
 bool small_record(uint n)
@@ -199,7 +199,7 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
     // Flat polygons are always deposited by exact pixel coverage (their colour is constant, so
     // that is their box-filtered image), unless too many-sided for the clipper or singular.
     if (v <= GPU_SWEEP_MAX_VERTICES && build_exact(rec, v, vec2(beam.colour.a, 0.0))) {
-        draws[r] = uvec4(6u, 1u, 0u, first_instance(r));
+        draws[r] = uvec4(4u, 1u, 0u, first_instance(r));
     } else if (area > GPU_SINGULAR_REL * ae.y * ae.y && area < 3.0e38 && !sub_pixel(v)) {
         rec.kind = GPU_SWEEP_POLY;
         rec.colour_a.w = beam.colour.a / area;
@@ -229,7 +229,7 @@ void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
 {
     uint v = rec.vertex_count;
     if ((small_record(v) || still_record(v)) && build_exact(rec, v, 0.5 * phi)) {
-        draws[r] = uvec4(6u, 1u, 0u, first_instance(r));
+        draws[r] = uvec4(4u, 1u, 0u, first_instance(r));
         return;
     }
     if (sub_pixel(v)) {
@@ -260,7 +260,7 @@ void build_blend(uint r, vec2 phi, inout gpu_sweep rec)
 {
     uint v = rec.vertex_count, k_count = pc.blend_k;
     if (small_record(v) && build_exact(rec, v, 0.5 * phi)) {
-        draws[r] = uvec4(6u, 1u, 0u, first_instance(r));
+        draws[r] = uvec4(4u, 1u, 0u, first_instance(r));
         return;
     }
     vec2 moment = vec2(0.0);
@@ -278,7 +278,7 @@ void build_blend(uint r, vec2 phi, inout gpu_sweep rec)
         rec.colour_a.w = moment.x > 0.0 ? 0.5 * phi.x / moment.x : 0.0;
         rec.colour_b.w = moment.y > 0.0 ? 0.5 * phi.y / moment.y : 0.0;
         rec.exact = v <= GPU_SWEEP_MAX_VERTICES ? 1u : 0u;
-        draws[r] = uvec4(rec.exact == 1u ? 6u : fan_vertices(v), k_count, 0u, first_instance(r));
+        draws[r] = uvec4(rec.exact == 1u ? 4u : fan_vertices(v), k_count, 0u, first_instance(r));
     } else {
         uint h = splat_pixel(rec, v, 0.5 * phi);
         draws[r] = uvec4(fan_vertices(h), 1u, 0u, first_instance(r));
@@ -323,7 +323,7 @@ void main()
     else
         build_sweep(r, b, j, rec);
     uint fan = draws[r].x;
-    rec.hull_count = rec.kind != GPU_SWEEP_POLY && fan > 0u ? fan / 3u + 2u : 0u;
+    rec.hull_count = rec.kind != GPU_SWEEP_POLY ? fan : 0u;
     sweeps[r] = rec;
     if (rec.kind == GPU_SWEEP_HULL && rec.spread != vec2(0.0))
         atomicAdd(counters[GPU_COUNTER_FOCUS], 1u);

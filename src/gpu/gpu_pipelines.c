@@ -83,10 +83,12 @@ static cx_status create_compute(const vk_context *ctx, gpu_pipelines *p, const u
     return s;
 }
 
-/* Fixed-function state of every graphics pipeline: triangle lists, no culling (polygons of
- * either orientation), additive blending into the float target, dynamic viewport. */
+/* Fixed-function state of every graphics pipeline: no culling (polygons of either
+ * orientation), additive blending into the float target, dynamic viewport. The records are
+ * triangle fans, one vertex per hull corner; the direct light is one triangle. */
 static VkPipeline build_graphics(const vk_context *ctx, const gpu_pipelines *p,
-                                 const VkPipelineShaderStageCreateInfo stages[2], VkResult *r)
+                                 const VkPipelineShaderStageCreateInfo stages[2],
+                                 VkPrimitiveTopology topology, VkResult *r)
 {
     VkPipelineMultisampleStateCreateInfo multisample = {
         .sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
@@ -95,7 +97,7 @@ static VkPipeline build_graphics(const vk_context *ctx, const gpu_pipelines *p,
         .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     VkPipelineInputAssemblyStateCreateInfo assembly = {
         .sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
-        .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
+        .topology = topology};
     VkPipelineViewportStateCreateInfo viewport = {
         .sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
         .viewportCount = 1,
@@ -147,15 +149,15 @@ static VkPipeline build_graphics(const vk_context *ctx, const gpu_pipelines *p,
 
 
 static cx_status create_graphics(const vk_context *ctx, gpu_pipelines *p, vk_shader_code vert,
-                                 vk_shader_code frag, const char *name, VkPipeline *pipeline,
-                                 cx_diag *d)
+                                 vk_shader_code frag, VkPrimitiveTopology topology,
+                                 const char *name, VkPipeline *pipeline, cx_diag *d)
 {
     VkShaderModule modules[2];
     VkPipelineShaderStageCreateInfo stages[2];
     if (vk_graphics_stages_create(ctx, vert, frag, name, modules, stages, d) != CX_OK)
         return d->status;
     VkResult r;
-    *pipeline = build_graphics(ctx, p, stages, &r);
+    *pipeline = build_graphics(ctx, p, stages, topology, &r);
     cx_status s = vk_check(r, "vkCreateGraphicsPipelines", d);
     vk_shader_modules_destroy(ctx, modules, 2);
     if (s == CX_OK)
@@ -164,6 +166,7 @@ static cx_status create_graphics(const vk_context *ctx, gpu_pipelines *p, vk_sha
 }
 
 #define CODE(array) VK_SHADER_CODE(array)
+#define FAN VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN
 
 VkSampleCountFlagBits gpu_target_samples(const vk_context *ctx)
 {
@@ -186,14 +189,14 @@ cx_status gpu_pipelines_create(const vk_context *ctx, VkSampleCountFlagBits samp
                        &p->project, d) != CX_OK ||
         create_compute(ctx, p, sweeps_comp_spv, sizeof sweeps_comp_spv, "sweeps.comp",
                        &p->sweeps, d) != CX_OK ||
-        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), "caustic",
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), FAN, "caustic",
                         &p->caustic, d) != CX_OK ||
-        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_pixel_frag_spv),
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_pixel_frag_spv), FAN,
                         "caustic per pixel", &p->caustic_pixel, d) != CX_OK ||
-        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(fill_frag_spv), "fill", &p->fill,
-                        d) != CX_OK ||
-        create_graphics(ctx, p, CODE(direct_vert_spv), CODE(direct_frag_spv), "direct",
-                        &p->direct, d) != CX_OK) {
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(fill_frag_spv), FAN, "fill",
+                        &p->fill, d) != CX_OK ||
+        create_graphics(ctx, p, CODE(direct_vert_spv), CODE(direct_frag_spv),
+                        VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, "direct", &p->direct, d) != CX_OK) {
         gpu_pipelines_destroy(ctx, p);
         return d->status;
     }
