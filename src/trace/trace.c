@@ -249,31 +249,38 @@ static double face_flux(const trace_desc *desc, int c, int f, int k, vec3 light,
     return e * desc->samples->luminance[k] * face_area(p, f) * -cos_l;
 }
 
-void trace_caster(trace_tracer *tr, int c, vec3 light, double e)
+bool trace_begin_caster(trace_tracer *tr, int c)
+{
+    tr->sample = -1; /* n and κ follow with the first pair */
+    return setup_caster(tr, c);
+}
+
+void trace_pair(trace_tracer *tr, int k, int f, vec3 light, double e)
 {
     const trace_desc *desc = tr->desc;
-    optics_ior_model m = caster_ior(desc, c);
-    if (!setup_caster(tr, c))
-        return;
-    /* The (sample, face) pairs in the order of the run on one thread; part `part` of `parts`
-     * takes its contiguous share of them. */
-    int faces = tr->poly->face_count;
-    long pairs = (long)desc->samples->count * faces;
-    long first = pairs * tr->part / tr->parts, end = pairs * (tr->part + 1) / tr->parts;
-    for (long u = first; u < end && tr->status == CX_OK; u++) {
-        int k = (int)(u / faces), f = (int)(u % faces);
-        if (u == first || f == 0) {
-            double lambda = desc->samples->lambda_nm[k];
-            tr->sample = k;
-            tr->n_in = optics_ior(&m, lambda);
-            tr->kappa = attenuation_kappa(&desc->scene->casters[c].material, lambda);
-        }
-        double flux = face_flux(desc, c, f, k, light, e);
-        if (flux > 0.0) {
-            trace_sum_add(&tr->incident, flux);
-            trace_enter_face(tr, f, light, flux);
-        }
+    if (k != tr->sample) {
+        double lambda = desc->samples->lambda_nm[k];
+        optics_ior_model m = caster_ior(desc, tr->caster);
+        tr->sample = k;
+        tr->n_in = optics_ior(&m, lambda);
+        tr->kappa = attenuation_kappa(&desc->scene->casters[tr->caster].material, lambda);
     }
+    double flux = face_flux(desc, tr->caster, f, k, light, e);
+    if (flux > 0.0) {
+        trace_sum_add(&tr->incident, flux);
+        trace_enter_face(tr, f, light, flux);
+    }
+}
+
+/* The caster's (sample, face) pairs in order: the run on one thread. */
+static void trace_caster(trace_tracer *tr, int c, vec3 light, double e)
+{
+    if (!trace_begin_caster(tr, c))
+        return;
+    int faces = tr->poly->face_count;
+    for (int k = 0; k < tr->desc->samples->count && tr->status == CX_OK; k++)
+        for (int f = 0; f < faces && tr->status == CX_OK; f++)
+            trace_pair(tr, k, f, light, e);
 }
 
 void trace_reset_result(trace_result *r)
@@ -309,7 +316,6 @@ static void init_tracer(trace_tracer *tr, const trace_desc *desc, trace_result *
                          .r = r,
                          .s = r->scratch,
                          .st = &r->stats,
-                         .parts = 1,
                          .status = CX_OK};
     tr->depth = desc->depth > 0 ? desc->depth : TRACE_DEFAULT_DEPTH;
     tr->max_beams = desc->max_beams > 0 ? desc->max_beams : default_max_beams();

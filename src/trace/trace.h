@@ -51,10 +51,11 @@ typedef struct trace_desc {
     bool plane_only;               /* true: exit beams that miss the plane are counted (in
                                       exit_flux and missed_plane) but not kept, nor batched:
                                       all a render needs */
-    int threads;                   /* 0 or 1: trace on the calling thread; more: each
-                                      caster's (sample, lit face) pairs are split over that
-                                      many threads. The beams and batches are the same; the
-                                      energy totals agree to rounding */
+    int threads;                   /* 0 or 1: trace on the calling thread; more: the
+                                      (caster, sample, face) pairs go to that many threads,
+                                      each taking the next one when it is free. The beams
+                                      and batches are the same; the energy totals agree to
+                                      rounding */
 } trace_desc;
 
 /* One event of a path: the face and what happened there. */

@@ -174,7 +174,6 @@ typedef struct trace_tracer {
     const scene_polyhedron *poly;
     vec3 origin; /* caster centre: geometry is done relative to it */
     int caster, sample, depth, max_face_vertices;
-    int part, parts; /* this tracer's share of each caster's (sample, face) pairs */
     double n_in;     /* refractive index inside, at this sample */
     double kappa;    /* attenuation coefficient at this sample, per world unit */
     double flux_min; /* absolute cut-off */
@@ -197,18 +196,21 @@ static inline bool trace_out_of_memory(trace_tracer *tr)
 /* Lit face f of the current caster receives `flux`: its external reflection leaves, the
  * refracted beam is traced through the caster. */
 void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux);
-/* Traces caster c for the tracer's samples (trace.c); e is the light's luminous irradiance. */
-void trace_caster(trace_tracer *tr, int c, vec3 light, double e);
+/* Makes caster c the tracer's current one (trace.c); false when out of memory. */
+bool trace_begin_caster(trace_tracer *tr, int c);
+/* Traces lit face f of the current caster in sample k; e is the light's luminous irradiance.
+ * A run on one thread traces every caster's pairs in order: sample by sample, face by face. */
+void trace_pair(trace_tracer *tr, int k, int f, vec3 light, double e);
 /* Empties a result for a new run, keeping its storage (trace.c). */
 void trace_reset_result(trace_result *r);
 
 /* ---- the parallel run (trace_parallel.c) ------------------------------------------------ */
 
-/* Traces every caster with its (sample, lit face) pairs split into `threads` contiguous
- * ranges, one worker each, and merges their beams into tr's result in the order the
- * single-threaded run makes (caster, sample, face), their sums and counts into tr. False when the run must be redone on
- * one thread: a worker spent the beam budget, whose cut depends on the order of the whole run
- * (tr's result is then partly filled; tr->status says whether memory ran out). */
+/* Traces every caster's (sample, face) pairs on `threads` workers, each taking the next pair
+ * not yet taken, and merges their beams into tr's result in the order the single-threaded run
+ * makes (caster, sample, face), their sums and counts into tr. False when the run must be
+ * redone on one thread: a worker spent the beam budget, whose cut depends on the order of the
+ * whole run (tr's result is then partly filled; tr->status says whether memory ran out). */
 bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e);
 
 #endif

@@ -1,34 +1,65 @@
-/* The parallel run: each caster's (sample, face) pairs split over worker threads, each with a
- * result and scratch of its own, merged afterwards in the single-threaded run's order (caster,
- * sample, face), so the beams, paths and batches are the same as on one thread. Splitting
- * pairs rather than samples keeps two threads busy on three samples. */
+/* The parallel run: the (caster, sample, face) pairs go to worker threads one at a time,
+ * each to the first worker free (an atomic counter), and each worker has a result and scratch
+ * of its own. The beams are merged afterwards pair by pair in the single-threaded run's order
+ * (caster, sample, face), so the beams, paths and batches are the same as on one thread,
+ * whichever worker traced what. Taking pairs as they come keeps every worker busy to the end,
+ * also when other work (a CPU device's rendering, a display server) takes a core for part of
+ * the run. */
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "trace/trace_internal.h"
 
+/* Where a pair's beams are: which worker traced it, and their range in its result. */
+typedef struct pair_beams {
+    int worker, first, end;
+} pair_beams;
+
+/* The pairs of all casters, numbered in the single-threaded run's order. */
+typedef struct pair_queue {
+    const scene *scene;
+    long total;
+    long *caster_first; /* [caster_count + 1]: number of caster c's first pair */
+    pair_beams *done;   /* [total] */
+    atomic_long next;
+} pair_queue;
+
 typedef struct worker {
     trace_tracer tr;
     vec3 light;
     double e;
-    int *caster_end; /* the worker's beam count after each caster */
+    int index;
+    pair_queue *queue;
     pthread_t id;
 } worker;
 
 static void *work(void *arg)
 {
     worker *w = arg;
-    for (int c = 0; c < w->tr.desc->scene->caster_count && w->tr.status == CX_OK; c++) {
-        trace_caster(&w->tr, c, w->light, w->e);
-        w->caster_end[c] = w->tr.r->beam_count;
+    pair_queue *q = w->queue;
+    int c = -1;
+    for (;;) {
+        long u = atomic_fetch_add(&q->next, 1);
+        if (u >= q->total || w->tr.status != CX_OK)
+            break;
+        while (u >= q->caster_first[c + 1])
+            c++;
+        if ((c != w->tr.caster || !w->tr.poly) && !trace_begin_caster(&w->tr, c))
+            break;
+        long v = u - q->caster_first[c];
+        int faces = q->scene->casters[c].poly.face_count;
+        int first = w->tr.r->beam_count;
+        trace_pair(&w->tr, (int)(v / faces), (int)(v % faces), w->light, w->e);
+        q->done[u] = (pair_beams){w->index, first, w->tr.r->beam_count};
     }
     return NULL;
 }
 
-/* Worker k's tracer: tr's settings, its own result, part k of `parts`. */
-static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int k, int parts)
+/* Worker k's tracer: tr's settings, its own result. */
+static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int k)
 {
     if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
         return false;
@@ -38,7 +69,8 @@ static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int k, int par
         return false;
     w->tr = *tr;
     w->tr.r = r, w->tr.s = s, w->tr.st = &r->stats;
-    w->tr.part = k, w->tr.parts = parts;
+    w->tr.poly = NULL, w->tr.caster = -1;
+    w->index = k;
     w->tr.incident = w->tr.exit = w->tr.on_plane = w->tr.absorbed = w->tr.cutoff =
         (trace_sum){0};
     return true;
@@ -100,13 +132,13 @@ static bool append_beams(trace_tracer *tr, const trace_result *from, int first, 
     return true;
 }
 
-/* The workers' results into tr's, caster by caster, samples in order within each. */
-static void merge(trace_tracer *tr, const worker *w, int threads)
+/* The workers' results into tr's, pair by pair in the single-threaded run's order. */
+static void merge(trace_tracer *tr, const worker *w, int threads, const pair_queue *q)
 {
-    int casters = tr->desc->scene->caster_count;
-    for (int c = 0; c < casters && tr->status == CX_OK; c++)
-        for (int k = 0; k < threads && tr->status == CX_OK; k++)
-            append_beams(tr, w[k].tr.r, c > 0 ? w[k].caster_end[c - 1] : 0, w[k].caster_end[c]);
+    for (long u = 0; u < q->total && tr->status == CX_OK; u++) {
+        const pair_beams *p = &q->done[u];
+        append_beams(tr, w[p->worker].tr.r, p->first, p->end);
+    }
     for (int k = 0; k < threads; k++)
         add_counts(tr, &w[k].tr);
 }
@@ -139,19 +171,42 @@ static void run(worker *w, int threads)
             work(&w[k]);
 }
 
+/* Numbers the pairs: caster c's pair (k, f) is caster_first[c] + k · faces + f. */
+static bool make_queue(const trace_desc *desc, pair_queue *q)
+{
+    const scene *sc = desc->scene;
+    *q = (pair_queue){.scene = sc};
+    q->caster_first = malloc(sizeof *q->caster_first * (size_t)(sc->caster_count + 1));
+    if (!q->caster_first)
+        return false;
+    for (int c = 0; c < sc->caster_count; c++) {
+        q->caster_first[c] = q->total;
+        q->total += (long)desc->samples->count * sc->casters[c].poly.face_count;
+    }
+    q->caster_first[sc->caster_count] = q->total;
+    q->done = calloc((size_t)(q->total > 0 ? q->total : 1), sizeof *q->done);
+    atomic_init(&q->next, 0);
+    return q->done != NULL;
+}
+
+static void free_queue(pair_queue *q)
+{
+    free(q->caster_first);
+    free(q->done);
+}
+
 bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
 {
-    int casters = tr->desc->scene->caster_count;
     worker w[TRACE_MAX_THREADS];
-    int *ends = calloc((size_t)threads * (size_t)(casters > 0 ? casters : 1), sizeof *ends);
-    if (!ends || !reserve_workers(tr->s, threads)) {
-        free(ends);
+    pair_queue q;
+    if (!make_queue(tr->desc, &q) || !reserve_workers(tr->s, threads)) {
+        free_queue(&q);
         return trace_out_of_memory(tr);
     }
     for (int k = 0; k < threads; k++) {
-        w[k].light = light, w[k].e = e, w[k].caster_end = ends + (long)k * casters;
-        if (!prepare(tr, &w[k], &tr->s->workers[k], k, threads)) {
-            free(ends);
+        w[k].light = light, w[k].e = e, w[k].queue = &q;
+        if (!prepare(tr, &w[k], &tr->s->workers[k], k)) {
+            free_queue(&q);
             return trace_out_of_memory(tr);
         }
     }
@@ -168,8 +223,8 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
      * run on one thread would have cut nothing either. */
     bool ok = tr->status == CX_OK && whole && beams <= tr->max_beams;
     if (ok)
-        merge(tr, w, threads);
-    free(ends);
+        merge(tr, w, threads, &q);
+    free_queue(&q);
     return ok && tr->status == CX_OK;
 }
 

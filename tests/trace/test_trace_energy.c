@@ -279,7 +279,7 @@ static bool close_flux(double a, double b, double scale)
     return fabs(a - b) <= 1e-14 * scale;
 }
 
-/* The samples split over threads: the same beams, batches and counts as on one thread, the
+/* The pairs shared out over threads: the same beams, batches and counts as on one thread, the
  * energy totals to rounding; two casters, so the merge must keep the caster-major order. */
 static void threads_match(void)
 {
