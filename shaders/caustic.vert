@@ -16,25 +16,6 @@ layout(location = 3) flat out vec4 v_colour_b;
 layout(location = 4) flat out vec4 v_origin_spread;
 layout(location = 5) flat out uvec4 v_fields; // hull_first (where the edges are), vertex_count, kind
 
-// Offset of hull vertex i that grows the convex, counter-clockwise hull by pc.dilate
-// pixels on every side: along the mitre of its two edges' outward normals (the mitre polygon
-// contains the grown hull; very sharp corners are capped at 8 times the distance, which the
-// hulls of real sweeps never reach).
-vec2 dilation(gpu_sweep rec, uint i)
-{
-    uint n = rec.hull_count;
-    vec2 p = hulls[rec.hull_first + i];
-    vec2 e0 = p - hulls[rec.hull_first + (i + n - 1u) % n];
-    vec2 e1 = hulls[rec.hull_first + (i + 1u) % n] - p;
-    vec2 n0 = length(e0) > 0.0 ? normalize(vec2(e0.y, -e0.x)) : vec2(0.0);
-    vec2 n1 = length(e1) > 0.0 ? normalize(vec2(e1.y, -e1.x)) : vec2(0.0);
-    if (n0 == vec2(0.0)) n0 = n1;
-    if (n1 == vec2(0.0)) n1 = n0;
-    vec2 px = abs(pixel_size());
-    float r = pc.dilate * max(px.x, px.y);
-    return r * (n0 + n1) / max(1.0 + dot(n0, n1), 1.0 / 32.0);
-}
-
 // Corner c (0..3, counter-clockwise) of the box of lerp(a, b, t) grown by a pixel.
 vec2 grown_box_corner(gpu_sweep rec, float t, uint c)
 {
@@ -60,9 +41,7 @@ void main()
     vec2 p;
     float t = 0.0;
     if (rec.kind != GPU_SWEEP_POLY) {
-        p = hulls[rec.hull_first + index];
-        if (jittered_record(rec) && rec.hull_count >= 3u)
-            p += dilation(rec, index);
+        p = hulls[rec.hull_first + index]; // grown already where jittered (sweeps.comp)
     } else {
         if (blend && rec.poly_a != rec.poly_b)
             t = (float(instance % pc.blend_k) + 0.5) / float(pc.blend_k);

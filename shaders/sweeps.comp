@@ -301,6 +301,30 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
         build_analytic(r, vec2(a.a, c.a), rec);
 }
 
+// Grows a jittered record's convex, counter-clockwise hull by pc.dilate pixels on every side,
+// in place: each vertex moves along the mitre of its two edges' outward normals (the mitre
+// polygon contains the grown hull; very sharp corners are capped at 8 times the distance, which
+// the hulls of real sweeps never reach). Done here once per vertex, in parallel, rather than in
+// the vertex shader.
+void dilate_hull(gpu_sweep rec)
+{
+    uint n = rec.hull_count, first = rec.hull_first;
+    vec2 px = abs(pixel_size());
+    float reach = pc.dilate * max(px.x, px.y);
+    vec2 start = hulls[first], prev = hulls[first + n - 1u], p = start;
+    for (uint i = 0u; i < n; i++) {
+        vec2 next = i + 1u < n ? hulls[first + i + 1u] : start; // not yet moved
+        vec2 e0 = p - prev, e1 = next - p;
+        vec2 n0 = length(e0) > 0.0 ? normalize(vec2(e0.y, -e0.x)) : vec2(0.0);
+        vec2 n1 = length(e1) > 0.0 ? normalize(vec2(e1.y, -e1.x)) : vec2(0.0);
+        if (n0 == vec2(0.0)) n0 = n1;
+        if (n1 == vec2(0.0)) n1 = n0;
+        hulls[first + i] = p + reach * (n0 + n1) / max(1.0 + dot(n0, n1), 1.0 / 32.0);
+        prev = p;
+        p = next;
+    }
+}
+
 void main()
 {
     uint r = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x *
@@ -324,6 +348,8 @@ void main()
         build_sweep(r, b, j, rec);
     uint fan = draws[r].x;
     rec.hull_count = rec.kind != GPU_SWEEP_POLY ? fan : 0u;
+    if (jittered_record(rec) && rec.hull_count >= 3u)
+        dilate_hull(rec);
     sweeps[r] = rec;
     if (rec.kind == GPU_SWEEP_HULL && rec.spread != vec2(0.0))
         atomicAdd(counters[GPU_COUNTER_FOCUS], 1u);
