@@ -71,10 +71,11 @@ static cx_status open_window(view_app *app, cx_diag *d)
     return CX_OK;
 }
 
-/* Threads for the trace. A CPU device renders the previous frame on every core while the
- * next one is traced, so the trace takes half of them there: on 2 cores the light-motion
- * frame of the benchmark takes 31-33 ms on one trace thread against 35-37 ms on two. A GPU
- * leaves every core to the trace. */
+/* Threads for the trace. With a CPU device, the cores are busy while the next frame is traced:
+ * lavapipe draws the previous frame, and a software-presenting X server takes the image in.
+ * The trace takes half of the cores there; on 2 cores under Xvfb a second thread gains nothing
+ * in the light-motion benchmark and often loses a millisecond. A GPU leaves every core to the
+ * trace. */
 static int view_trace_threads(const vk_context *ctx)
 {
     int cores = trace_cpu_count();

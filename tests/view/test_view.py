@@ -235,13 +235,15 @@ check(t["scene"].endswith("brilliant.gltf") and not fr[2]["retraced"],
 # A receiving plane above the gem (whose top is below y = 0.02) stands between the eye and the
 # gem: drawn with or without the gem, the picture must be the same. The viewer skips the
 # plane's depth test only when no line of sight can cross it; skipping it here would draw the
-# gem over the plane.
-for g in ("on", "off"):
-    run([brilliant, "--plane", "y=0.02", "--size", "320x240", "--overlay", "off", "--gem", g,
-         "--frames", "3", "--screenshot", f"beyond_{g}.png"])
-_, _, beyond_on = read_png("beyond_on.png")
-_, _, beyond_off = read_png("beyond_off.png")
-check(beyond_on == beyond_off, "a gem beyond the plane shows through it")
+# gem over the plane. Twice: level with its normal towards the eye, and tilted with its normal
+# away from the eye (the eye on the plane's negative side).
+for name, plane in (("level", "y=0.02"), ("tilted", "-0.3,-1,0,-0.02")):
+    for g in ("on", "off"):
+        run([brilliant, "--plane", plane, "--size", "320x240", "--overlay", "off", "--gem", g,
+             "--frames", "3", "--screenshot", f"beyond_{name}_{g}.png"])
+    _, _, beyond_on = read_png(f"beyond_{name}_on.png")
+    _, _, beyond_off = read_png(f"beyond_{name}_off.png")
+    check(beyond_on == beyond_off, f"a gem beyond the {name} plane shows through it")
 # And in front of the plane (the default scene), the gem does show.
 for g in ("on", "off"):
     run([brilliant, "--size", "320x240", "--overlay", "off", "--gem", g, "--frames", "3",
