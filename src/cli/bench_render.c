@@ -19,6 +19,7 @@ typedef struct bench_opts {
     int frames, width, height;
     bool has_device;
     int device;
+    bool single_sample; /* one sample per pixel, as the viewer's preview while things move */
 } bench_opts;
 
 typedef struct bench_case {
@@ -80,6 +81,10 @@ static cx_status parse_args(int argc, char **argv, bench_opts *o, cx_diag *d)
             continue;
         const char *arg = argv[i], *v = NULL;
         long k = 0;
+        if (!strcmp(arg, "--single-sample")) {
+            o->single_sample = true;
+            continue;
+        }
         int *slot = !strcmp(arg, "--frames")   ? &o->frames
                     : !strcmp(arg, "--width")  ? &o->width
                     : !strcmp(arg, "--height") ? &o->height
@@ -107,7 +112,8 @@ static cx_status setup(const bench_opts *o, bench_state *b, cx_diag *d)
     vk_context_desc vk = {.has_device_index = o->has_device, .device_index = o->device};
     if (vk_context_create(&vk, &b->ctx, d) != CX_OK)
         return d->status;
-    gpu_renderer_desc rd = {.width = o->width, .height = o->height};
+    gpu_renderer_desc rd = {.width = o->width, .height = o->height,
+                            .single_sample = o->single_sample};
     return gpu_renderer_create(&b->ctx, &rd, &b->renderer, d);
 }
 
@@ -191,9 +197,13 @@ int cli_bench_render(int argc, char **argv)
 {
     if (argc >= 2 && cli_is_help(argv[1])) {
         printf("usage: caustics bench render [SCENE] [--frames N] [--width W] [--height H]\n"
-               "                             [--device N] [scene options]\n"
+               "                             [--single-sample] [--device N] [scene options]\n"
                "Median GPU ms per frame (GPU timestamps) at 528x491 by default, direct light "
-               "off.\n%s", cli_scene_options_help());
+               "off.\n"
+               "  --single-sample      one sample per pixel instead of 4 (the viewer's preview\n"
+               "                       while the light moves: --single-sample --width 256\n"
+               "                       --height 256)\n%s",
+               cli_scene_options_help());
         return 0;
     }
     bench_opts o;
@@ -204,8 +214,9 @@ int cli_bench_render(int argc, char **argv)
     if (s == CX_OK)
         s = setup(&o, &b, &d);
     if (s == CX_OK)
-        printf("device: %s, %dx%d, %d frames per case (median)\n", b.ctx.properties.deviceName,
-               b.renderer.width, b.renderer.height, o.frames);
+        printf("device: %s, %dx%d, %d sample%s per pixel, %d frames per case (median)\n",
+               b.ctx.properties.deviceName, b.renderer.width, b.renderer.height,
+               b.renderer.samples, b.renderer.samples == 1 ? "" : "s", o.frames);
     for (size_t k = 0; s == CX_OK && k < sizeof cases / sizeof cases[0]; k++)
         s = bench_one(&o, &b, &cases[k], &d);
     if (s == CX_OK)
