@@ -47,7 +47,7 @@ static void *work(void *arg)
             break;
         while (u >= q->caster_first[c + 1])
             c++;
-        if ((c != w->tr.caster || !w->tr.poly) && !trace_begin_caster(&w->tr, c))
+        if (c != w->tr.caster && !trace_begin_caster(&w->tr, c))
             break;
         long v = u - q->caster_first[c];
         int faces = q->scene->casters[c].poly.face_count;
@@ -69,7 +69,7 @@ static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int k)
         return false;
     w->tr = *tr;
     w->tr.r = r, w->tr.s = s, w->tr.st = &r->stats;
-    w->tr.poly = NULL, w->tr.caster = -1;
+    w->tr.caster = -1; /* no caster set up yet */
     w->index = k;
     w->tr.incident = w->tr.exit = w->tr.on_plane = w->tr.absorbed = w->tr.cutoff =
         (trace_sum){0};
