@@ -55,7 +55,7 @@ static void split_power(double r, double t, double *r_out, double *t_out)
 optics_fresnel optics_fresnel_dielectric(double cos_i, double n1, double n2)
 {
     assert(n1 > 0.0 && n2 > 0.0);
-    cos_i = cos_i > 0.0 ? fmin(cos_i, 1.0) : 0.0; /* also maps NaN to grazing */
+    cos_i = cos_i > 0.0 ? (cos_i < 1.0 ? cos_i : 1.0) : 0.0; /* also maps NaN to grazing */
     if (n1 == n2)
         return fresnel_none(cos_i);
     double eta = n1 / n2;
@@ -72,13 +72,14 @@ optics_fresnel optics_fresnel_dielectric(double cos_i, double n1, double n2)
      *                            / (n2² (n2 cos θi + n1 cos θt))
      * The second vanishes at Brewster's angle, tan θB = n2/n1. Denominators are > 0 here. */
     double ds = n1 * cos_i + n2 * cos_t, dp = n2 * cos_i + n1 * cos_t;
+    double inv_s = 1.0 / (ds * ds), inv_p = 1.0 / (dp * dp);
     double dn2 = (n1 - n2) * (n1 + n2);
-    double amp_s = dn2 / (ds * ds);
-    double amp_p = dn2 * (n1 * n1 - cos_i * cos_i * (n1 * n1 + n2 * n2)) / (n2 * n2 * dp * dp);
+    double amp_s = dn2 * inv_s;
+    double amp_p = dn2 * (n1 * n1 - cos_i * cos_i * (n1 * n1 + n2 * n2)) * inv_p / (n2 * n2);
     double four = 4.0 * n1 * n2 * cos_i * cos_t;
     optics_fresnel f = {.cos_t = cos_t, .cos_ret = 1.0};
-    split_power(amp_s * amp_s, four / (ds * ds), &f.r_s, &f.t_s);
-    split_power(amp_p * amp_p, four / (dp * dp), &f.r_p, &f.t_p);
+    split_power(amp_s * amp_s, four * inv_s, &f.r_s, &f.t_s);
+    split_power(amp_p * amp_p, four * inv_p, &f.r_p, &f.t_p);
     /* Real amplitudes: the s and p waves are in phase or in antiphase. */
     if ((amp_s < 0.0) != (amp_p < 0.0) && amp_p != 0.0)
         f.cos_ret = -1.0;

@@ -224,7 +224,9 @@ static bool setup_caster(trace_tracer *tr, int c)
         !trace_grow((void **)&s->local, &s->local_capacity, p->vertex_count, sizeof *s->local) ||
         !trace_grow((void **)&s->proj, &s->proj_capacity, 2L * p->vertex_count, sizeof *s->proj) ||
         !trace_grow((void **)&s->vstamp, &s->vstamp_capacity, p->vertex_count, sizeof *s->vstamp) ||
-        !trace_grow((void **)&s->plane_d, &s->plane_capacity, p->face_count, sizeof *s->plane_d))
+        !trace_grow((void **)&s->plane_d, &s->plane_capacity, p->face_count, sizeof *s->plane_d) ||
+        !trace_grow((void **)&s->opposite, &s->opposite_capacity, p->face_count,
+                    sizeof *s->opposite))
         return trace_out_of_memory(tr);
     for (int i = 0; i < p->vertex_count; i++)
         s->local[i] = vec3_sub(p->vertices[i], tr->origin);
@@ -236,6 +238,8 @@ static bool setup_caster(trace_tracer *tr, int c)
         if (p->face_vertex_count[f] > tr->max_face_vertices)
             tr->max_face_vertices = p->face_vertex_count[f];
     }
+    for (int f = 0; f < p->face_count; f++)
+        s->opposite[f] = TRACE_OPPOSITE_UNKNOWN; /* found when first needed (trace_beam.c) */
     return build_neighbours(tr);
 }
 

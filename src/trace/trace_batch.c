@@ -265,6 +265,12 @@ static double cross2(const double *a, const double *b)
     return a[0] * b[1] - a[1] * b[0];
 }
 
+/* Plain comparisons: fmax is a library call here, and this runs for every pair of samples. */
+static inline double max2(double a, double b)
+{
+    return a > b ? a : b;
+}
+
 /* True when every polygon (1 − t)A + tB, t ∈ [0, 1], is convex. Each turn of the blend is a
  * quadratic in t with Bernstein coefficients b0 = A's turn, b2 = B's turn and b1 their mixed
  * term; it stays ≥ 0 on [0, 1] iff b0, b2 ≥ 0 and b1 ≥ −√(b0 b2). Zero-length edges give
@@ -276,7 +282,7 @@ static bool blend_convex(const double *a, const double *b, int m)
         int j = (i + 1) % m;
         area_a += cross2(a + 2 * i, a + 2 * j);
         area_b += cross2(b + 2 * i, b + 2 * j);
-        ext = fmax(ext, fmax(fabs(a[2 * i] - a[0]) + fabs(a[2 * i + 1] - a[1]),
+        ext = max2(ext, max2(fabs(a[2 * i] - a[0]) + fabs(a[2 * i + 1] - a[1]),
                              fabs(b[2 * i] - b[0]) + fabs(b[2 * i + 1] - b[1])));
     }
     if (area_a * area_b < 0.0)
@@ -290,7 +296,7 @@ static bool blend_convex(const double *a, const double *b, int m)
         double eb1[2] = {b[2 * k] - b[2 * j], b[2 * k + 1] - b[2 * j + 1]};
         double b0 = sigma * cross2(ea0, ea1), b2 = sigma * cross2(eb0, eb1);
         double b1 = sigma * 0.5 * (cross2(ea0, eb1) + cross2(eb0, ea1));
-        if (b0 < -tol || b2 < -tol || b1 < -sqrt(fmax(b0, 0.0) * fmax(b2, 0.0)) - tol)
+        if (b0 < -tol || b2 < -tol || b1 < -sqrt(max2(b0, 0.0) * max2(b2, 0.0)) - tol)
             return false;
     }
     return true;
@@ -301,6 +307,7 @@ typedef struct batcher {
     trace_scratch *s;
     const int32_t *labels;
     const scene_plane *plane;
+    vec3 plane_u, plane_w; /* plane_frame of the plane's normal */
 } batcher;
 
 /* The matched polygons of a batch in 2-D: on the receiving plane when every beam reaches it
@@ -311,8 +318,7 @@ static void flatten_batch(const batcher *bt, const trace_batch *tb, vec3 u, vec3
     bool on_plane = true;
     for (int s = 0; s < tb->sample_count; s++)
         on_plane = on_plane && r->beams[tb->beam_first + s].reaches_plane;
-    vec3 pn = bt->plane->normal, pu, pw;
-    plane_frame(pn, &pu, &pw);
+    vec3 pn = bt->plane->normal, pu = bt->plane_u, pw = bt->plane_w;
     for (int s = 0; s < tb->sample_count; s++) {
         const trace_beam *b = &r->beams[tb->beam_first + s];
         for (int k = 0; k < tb->vertex_count; k++) {
@@ -347,7 +353,8 @@ static bool reserve(batcher *bt, int count, long total)
 
 /* The union label cycle of beams [first, first + count), in cyc (storage at s->merged).
  * Stops before a beam whose order cannot be merged; returns how many beams it took. */
-static int batch_cycle(batcher *bt, int first, int count, long total, cycle *cyc)
+static int batch_cycle(batcher *bt, int first, int count, long total, cycle *cyc, vec3 *u_out,
+                       vec3 *w_out)
 {
     trace_scratch *s = bt->s;
     const trace_result *r = bt->r;
@@ -367,6 +374,7 @@ static int batch_cycle(batcher *bt, int first, int count, long total, cycle *cyc
         m = tmp, tmp = t;
     }
     *cyc = m;
+    *u_out = u, *w_out = w;
     return taken;
 }
 
@@ -384,7 +392,8 @@ static int build_batch(batcher *bt, int first, int count)
     if (!reserve(bt, count, total))
         return 0;
     cycle m;
-    count = batch_cycle(bt, first, count, total, &m);
+    vec3 u, w;
+    count = batch_cycle(bt, first, count, total, &m, &u, &w);
     trace_batch *tb = &r->batches[r->batch_count];
     *tb = (trace_batch){.sample_first = r->beams[first].sample,
                         .sample_count = count,
@@ -402,8 +411,6 @@ static int build_batch(batcher *bt, int first, int count)
     /* A blend that is not convex is still drawn: the GPU rasterises the hull of P_a ∪ P_b,
      * which covers every point of every blend, so no energy is lost; only the sweep's edge
      * test is then approximate near the dent. The stats count such pairs. */
-    vec3 u, w;
-    polygon_frame(r->vertices + r->beams[first].vertex_first, r->beams[first].vertex_count, &u, &w);
     flatten_batch(bt, tb, u, w);
     for (int i = 0; i + 1 < count; i++)
         if (!blend_convex(s->flat + 2 * i * m.count, s->flat + 2 * (i + 1) * m.count, m.count)) {
@@ -445,6 +452,7 @@ cx_status trace_build_batches(trace_result *r, const int32_t *labels, const scen
     batcher bt = {.r = r, .s = r->scratch, .labels = labels, .plane = plane};
     if (r->beam_count == 0)
         return CX_OK;
+    plane_frame(plane->normal, &bt.plane_u, &bt.plane_w);
     if (!sort_into_groups(&bt))
         return diag_fail(d, CX_RUNTIME, "trace: out of memory sorting %d beams", r->beam_count);
     for (int i = 0; i < r->beam_count;) {

@@ -33,12 +33,14 @@ static void propagate(trace_tracer *tr, const inner_beam *b);
 
 /* ---- small geometry ------------------------------------------------------------------ */
 
-/* An orthonormal basis (e1, e2) of the plane perpendicular to d, with e1 × e2 = d. */
+/* An orthonormal basis (e1, e2) of the plane perpendicular to the unit vector d, with
+ * e1 × e2 = d: the branchless construction of Duff et al., "Building an Orthonormal Basis,
+ * Revisited" (JCGT 6(1), 2017), one division and no square root, stable for every d. */
 static void cross_section_basis(vec3 d, vec3 *e1, vec3 *e2)
 {
-    vec3 a = fabs(d.x) < 0.6 ? vec3_make(1, 0, 0) : vec3_make(0, 1, 0);
-    *e1 = vec3_normalize(vec3_sub(a, vec3_scale(d, vec3_dot(a, d))));
-    *e2 = vec3_cross(d, *e1);
+    double sign = copysign(1.0, d.z), a = -1.0 / (sign + d.z), b = d.x * d.y * a;
+    *e1 = vec3_make(1.0 + sign * d.x * d.x * a, sign * b, -sign * d.x);
+    *e2 = vec3_make(b, sign + d.y * d.y * a, -d.y);
 }
 
 /* Snell's law in vector form: d refracted at a surface whose unit normal n faces the
@@ -49,16 +51,17 @@ static vec3 refract_dir(vec3 d, vec3 n, double eta, double cos_t)
     return vec3_normalize(vec3_add(vec3_scale(d, eta), vec3_scale(n, eta * cos_i - cos_t)));
 }
 
+/* The mirror image of d keeps its length for a unit n, so it is not normalised again. */
 static vec3 reflect_dir(vec3 d, vec3 n)
 {
-    return vec3_normalize(vec3_madd(d, n, -2.0 * vec3_dot(d, n)));
+    return vec3_madd(d, n, -2.0 * vec3_dot(d, n));
 }
 
 /* ---- Fresnel with polarisation -------------------------------------------------------- */
 
 optics_stokes trace_stokes_turn(optics_stokes in, double c, double s)
 {
-    double norm = c * c + s * s, c2 = (c * c - s * s) / norm, s2 = 2.0 * c * s / norm;
+    double inv = 1.0 / (c * c + s * s), c2 = (c * c - s * s) * inv, s2 = 2.0 * c * s * inv;
     return (optics_stokes){
         {in.s[0], c2 * in.s[1] + s2 * in.s[2], -s2 * in.s[1] + c2 * in.s[2], in.s[3]}};
 }
@@ -98,7 +101,7 @@ static split fresnel_split(const trace_tracer *tr, double flux, optics_stokes po
     }
     optics_stokes sr, st;
     optics_fresnel_stokes(&f, pol, &sr, &st);
-    double r = f.tir ? 1.0 : fmin(fmax(sr.s[0], 0.0), 1.0);
+    double r = f.tir ? 1.0 : sr.s[0] > 0.0 ? (sr.s[0] < 1.0 ? sr.s[0] : 1.0) : 0.0;
     out.flux_r = flux * r;
     out.flux_t = f.tir ? 0.0 : flux - out.flux_r;
     out.pol_r = normalized_stokes(sr);
@@ -113,10 +116,10 @@ static bool reaches_plane(const trace_tracer *tr, const trace_vtx *v, int n, vec
     double nd = vec3_dot(tr->plane.normal, dir);
     if (!(fabs(nd) > 1e-12))
         return false;
-    double tol = 1e-12 * tr->scale;
+    double tol = 1e-12 * tr->scale, inv = 1.0 / nd;
     for (int i = 0; i < n; i++) {
         vec3 w = vec3_add(v[i].p, tr->origin);
-        if ((tr->plane.d - vec3_dot(tr->plane.normal, w)) / nd < -tol)
+        if ((tr->plane.d - vec3_dot(tr->plane.normal, w)) * inv < -tol)
             return false;
     }
     return true;
@@ -228,14 +231,16 @@ static bool lift_piece(trace_tracer *tr, const trace_piece *pc, vec3 e1, vec3 e2
                     sizeof *s->vtx))
         return trace_out_of_memory(tr);
     vec3 ng = tr->poly->face_planes[pc->face].normal;
-    double dg = s->plane_d[pc->face], nd = vec3_dot(ng, d);
+    double dg = s->plane_d[pc->face], inv_nd = 1.0 / vec3_dot(ng, d);
     *first = s->vtx_count;
+    const trace_pt2 *w = s->pts + pc->first;
+    trace_vtx *out = s->vtx + s->vtx_count;
     for (int i = 0; i < pc->count; i++) {
-        const trace_pt2 *w = &s->pts[pc->first + i];
-        vec3 q = vec3_add(vec3_scale(e1, w->x), vec3_scale(e2, w->y));
-        s->vtx[s->vtx_count++] =
-            (trace_vtx){vec3_madd(q, d, (dg - vec3_dot(ng, q)) / nd), w->path, w->label};
+        vec3 q = vec3_add(vec3_scale(e1, w[i].x), vec3_scale(e2, w[i].y));
+        out[i] = (trace_vtx){vec3_madd(q, d, (dg - vec3_dot(ng, q)) * inv_nd), w[i].path,
+                             w[i].label};
     }
+    s->vtx_count += pc->count;
     return true;
 }
 
@@ -307,7 +312,7 @@ static void beam_cross_section(trace_tracer *tr, const inner_beam *b, vec3 e1, v
     for (int k = 0; k < m; k++) {
         const trace_vtx *p = &v[m - 1 - k];
         out[k] = (trace_pt2){vec3_dot(p->p, e1), vec3_dot(p->p, e2), p->path,
-                             v[(2 * m - 2 - k) % m].label};
+                             v[k < m - 1 ? m - 2 - k : m - 1].label};
     }
 }
 
@@ -373,7 +378,7 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
     double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
     double hx = 0.5 * (hi[0] - lo[0]), hy = 0.5 * (hi[1] - lo[1]);
     for (int j = 0; j < k && n > 0; j++) {
-        const double *p0 = s->proj + 2 * idx[j], *p1 = s->proj + 2 * idx[(j + 1) % k];
+        const double *p0 = s->proj + 2 * idx[j], *p1 = s->proj + 2 * idx[j + 1 < k ? j + 1 : 0];
         /* A line with the beam's whole bounding box on its inner side keeps the polygon (what
          * the clip would find vertex by vertex): the box's lowest side value is its centre's
          * less the half-extents weighted by the line's direction. */
@@ -403,7 +408,7 @@ static void piece_integrals(trace_tracer *tr, const inner_beam *b, trace_piece *
     trace_scratch *s = tr->s;
     vec3 nf = tr->poly->face_planes[b->face].normal, ng = tr->poly->face_planes[pc->face].normal;
     double df = s->plane_d[b->face], dg = s->plane_d[pc->face];
-    double nfd = vec3_dot(nf, b->dir), ngd = vec3_dot(ng, b->dir);
+    double inv_nfd = 1.0 / vec3_dot(nf, b->dir), inv_ngd = 1.0 / vec3_dot(ng, b->dir);
     trace_pt2 *p = s->pts + pc->first;
     /* Without absorption both integrals are the area: one fan sum less, and post == pre
      * exactly, so no flux is booked as absorbed. */
@@ -411,7 +416,7 @@ static void piece_integrals(trace_tracer *tr, const inner_beam *b, trace_piece *
     pc->pre = clear ? area : trace_polygon_transmitted(p, pc->count, tr->kappa, NULL);
     for (int i = 0; i < pc->count; i++) {
         vec3 q = vec3_add(vec3_scale(e1, p[i].x), vec3_scale(e2, p[i].y));
-        double t = (dg - vec3_dot(ng, q)) / ngd - (df - vec3_dot(nf, q)) / nfd;
+        double t = (dg - vec3_dot(ng, q)) * inv_ngd - (df - vec3_dot(nf, q)) * inv_nfd;
         p[i].path += t > 0.0 ? t : 0.0;
     }
     pc->post = trace_polygon_transmitted(p, pc->count, tr->kappa, &pc->mean_path);
@@ -534,6 +539,22 @@ static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int ste
     return -1;
 }
 
+/* Where the walk for a beam starting on face f begins. Beams inside head away from the face
+ * they start on, so the walk begins across the caster, on the face where the ray from f's
+ * centre along its inward normal leaves: found by a walk from f the first time a beam needs
+ * it in this run (f itself when that walk fails). A walk from there is about a third shorter
+ * on the brilliant than one from f, and on casters with many faces it saves most steps. */
+static int opposite_face(trace_tracer *tr, int f, int steps)
+{
+    int32_t *o = &tr->s->opposite[f];
+    if (*o == TRACE_OPPOSITE_UNKNOWN) {
+        int g = exit_face_walk(tr, tr->s->face_centre[f],
+                               vec3_neg(tr->poly->face_planes[f].normal), f, steps);
+        *o = g >= 0 ? g : f;
+    }
+    return *o;
+}
+
 /* The pieces tile the beam's cross-section like the faces tile the object's far side, so
  * from the face where the beam's centroid leaves a flood fill across the face edges that the
  * pieces were cut by finds every piece, with one clip per piece. */
@@ -572,7 +593,8 @@ static int cut_pieces(trace_tracer *tr, level *lv)
         c = vec3_add(c, v[i].p);
     c = vec3_scale(c, 1.0 / lv->m);
     int faces = tr->poly->face_count;
-    int seed = exit_face_walk(tr, c, lv->b->dir, lv->b->face, 64 + 4 * (int)sqrt((double)faces));
+    int steps = 64 + 4 * (int)sqrt((double)faces);
+    int seed = exit_face_walk(tr, c, lv->b->dir, opposite_face(tr, lv->b->face, steps), steps);
     if (seed < 0)
         seed = exit_face(tr, c, lv->b->dir, lv->b->face);
     if (seed >= 0 && front_candidate(tr, lv, seed))

@@ -141,12 +141,12 @@ double trace_polygon_transmitted(const trace_pt2 *p, int n, double kappa, double
         double a = 0.5 * fabs((p[i].x - p[0].x) * (p[i + 1].y - p[0].y) -
                               (p[i + 1].x - p[0].x) * (p[i].y - p[0].y));
         area += a;
-        moment += a * (p[0].path + p[i].path + p[i + 1].path) / 3.0;
+        moment += a * (p[0].path + p[i].path + p[i + 1].path); /* three times the moment */
         total += kappa > 0.0 ? a * trace_exp_mean_triangle(-kappa * p[0].path, -kappa * p[i].path,
                                                            -kappa * p[i + 1].path)
                              : a;
     }
     if (mean_path)
-        *mean_path = area > 0.0 ? moment / area : (n > 0 ? p[0].path : 0.0);
+        *mean_path = area > 0.0 ? moment / (3.0 * area) : (n > 0 ? p[0].path : 0.0);
     return total;
 }
