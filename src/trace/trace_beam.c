@@ -409,14 +409,17 @@ static void piece_integrals(trace_tracer *tr, const inner_beam *b, trace_piece *
     vec3 nf = tr->poly->face_planes[b->face].normal, ng = tr->poly->face_planes[pc->face].normal;
     double df = s->plane_d[b->face], dg = s->plane_d[pc->face];
     double inv_nfd = 1.0 / vec3_dot(nf, b->dir), inv_ngd = 1.0 / vec3_dot(ng, b->dir);
+    /* The distance is affine across the cross-section: t0 + x tx + y ty. */
+    double t0 = dg * inv_ngd - df * inv_nfd;
+    double tx = vec3_dot(nf, e1) * inv_nfd - vec3_dot(ng, e1) * inv_ngd;
+    double ty = vec3_dot(nf, e2) * inv_nfd - vec3_dot(ng, e2) * inv_ngd;
     trace_pt2 *p = s->pts + pc->first;
     /* Without absorption both integrals are the area: one fan sum less, and post == pre
      * exactly, so no flux is booked as absorbed. */
     bool clear = !(tr->kappa > 0.0);
     pc->pre = clear ? area : trace_polygon_transmitted(p, pc->count, tr->kappa, NULL);
     for (int i = 0; i < pc->count; i++) {
-        vec3 q = vec3_add(vec3_scale(e1, p[i].x), vec3_scale(e2, p[i].y));
-        double t = (dg - vec3_dot(ng, q)) * inv_ngd - (df - vec3_dot(nf, q)) * inv_nfd;
+        double t = t0 + p[i].x * tx + p[i].y * ty;
         p[i].path += t > 0.0 ? t : 0.0;
     }
     pc->post = trace_polygon_transmitted(p, pc->count, tr->kappa, &pc->mean_path);
