@@ -204,6 +204,11 @@ static bool build_neighbours(trace_tracer *tr)
     return true;
 }
 
+static int start_bins(const scene_polyhedron *p)
+{
+    return p->face_count <= TRACE_START_BIN_FACES ? TRACE_START_BINS * TRACE_START_BINS : 1;
+}
+
 /* Moves the caster's geometry next to the origin (precision far from it) and sizes scratch. */
 static bool setup_caster(trace_tracer *tr, int c)
 {
@@ -225,8 +230,8 @@ static bool setup_caster(trace_tracer *tr, int c)
         !trace_grow((void **)&s->proj, &s->proj_capacity, 2L * p->vertex_count, sizeof *s->proj) ||
         !trace_grow((void **)&s->vstamp, &s->vstamp_capacity, p->vertex_count, sizeof *s->vstamp) ||
         !trace_grow((void **)&s->plane_d, &s->plane_capacity, p->face_count, sizeof *s->plane_d) ||
-        !trace_grow((void **)&s->opposite, &s->opposite_capacity, p->face_count,
-                    sizeof *s->opposite))
+        !trace_grow((void **)&s->opposite, &s->opposite_capacity,
+                    (long)p->face_count * start_bins(p), sizeof *s->opposite))
         return trace_out_of_memory(tr);
     for (int i = 0; i < p->vertex_count; i++)
         s->local[i] = vec3_sub(p->vertices[i], tr->origin);
@@ -238,8 +243,9 @@ static bool setup_caster(trace_tracer *tr, int c)
         if (p->face_vertex_count[f] > tr->max_face_vertices)
             tr->max_face_vertices = p->face_vertex_count[f];
     }
-    for (int f = 0; f < p->face_count; f++)
-        s->opposite[f] = TRACE_OPPOSITE_UNKNOWN; /* found when first needed (trace_beam.c) */
+    s->start_bins = start_bins(p);
+    for (long i = 0; i < (long)p->face_count * s->start_bins; i++)
+        s->opposite[i] = TRACE_OPPOSITE_UNKNOWN; /* found when first needed (trace_beam.c) */
     return build_neighbours(tr);
 }
 

@@ -237,8 +237,8 @@ static bool lift_piece(trace_tracer *tr, const trace_piece *pc, vec3 e1, vec3 e2
     trace_vtx *out = s->vtx + s->vtx_count;
     for (int i = 0; i < pc->count; i++) {
         vec3 q = vec3_add(vec3_scale(e1, w[i].x), vec3_scale(e2, w[i].y));
-        out[i] = (trace_vtx){vec3_madd(q, d, (dg - vec3_dot(ng, q)) * inv_nd), w[i].path,
-                             w[i].label};
+        out[i] =
+            (trace_vtx){vec3_madd(q, d, (dg - vec3_dot(ng, q)) * inv_nd), w[i].path, w[i].label};
     }
     s->vtx_count += pc->count;
     return true;
@@ -385,8 +385,8 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
         double dx = p1[0] - p0[0], dy = p1[1] - p0[1];
         if (dx * (cy - p0[1]) - dy * (cx - p0[0]) - fabs(dy) * hx - fabs(dx) * hy >= 0.0)
             continue;
-        int kept = trace_clip_halfplane(a, n, p0[0], p0[1], p1[0], p1[1], TRACE_LABEL(event, j),
-                                        tol, c);
+        int kept =
+            trace_clip_halfplane(a, n, p0[0], p0[1], p1[0], p1[1], TRACE_LABEL(event, j), tol, c);
         if (kept < 0)
             continue;
         n = kept;
@@ -542,17 +542,37 @@ static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int ste
     return -1;
 }
 
-/* Where the walk for a beam starting on face f begins. Beams inside head away from the face
- * they start on, so the walk begins across the caster, on the face where the ray from f's
- * centre along its inward normal leaves: found by a walk from f the first time a beam needs
- * it in this run (f itself when that walk fails). A walk from there is about a third shorter
- * on the brilliant than one from f, and on casters with many faces it saves most steps. */
-static int opposite_face(trace_tracer *tr, int f, int steps)
+/* Where the walk for a beam that starts on face f heading along d begins. Beams inside head
+ * away from the face they start on, so the walk begins across the caster: on the face where a
+ * ray from f's centre in about d's direction leaves. The inward directions are binned by their
+ * components along f's plane, TRACE_START_BINS² bins (one, along the inward normal, on casters
+ * with very many faces), and each bin's face is found by one walk from f the first time a beam
+ * needs it in this run (f itself when that walk fails). On the brilliant a walk from there
+ * takes 2.5 steps on average, one from f about 4.5. */
+static int walk_start(trace_tracer *tr, int f, vec3 d, int steps)
 {
-    int32_t *o = &tr->s->opposite[f];
+    trace_scratch *s = tr->s;
+    vec3 n = tr->poly->face_planes[f].normal, t1 = {0, 0, 0}, t2 = t1;
+    double a = 0.0, b = 0.0;
+    int bin = 0;
+    if (s->start_bins > 1) {
+        const int k = TRACE_START_BINS;
+        cross_section_basis(n, &t1, &t2);
+        int ia = (int)((vec3_dot(d, t1) + 1.0) * 0.5 * k),
+            ib = (int)((vec3_dot(d, t2) + 1.0) * 0.5 * k);
+        ia = ia < 0 ? 0 : ia >= k ? k - 1 : ia;
+        ib = ib < 0 ? 0 : ib >= k ? k - 1 : ib;
+        bin = ia * k + ib;
+        a = (ia + 0.5) * 2.0 / k - 1.0, b = (ib + 0.5) * 2.0 / k - 1.0;
+    }
+    int32_t *o = &s->opposite[(long)f * s->start_bins + bin];
     if (*o == TRACE_OPPOSITE_UNKNOWN) {
-        int g = exit_face_walk(tr, tr->s->face_centre[f],
-                               vec3_neg(tr->poly->face_planes[f].normal), f, steps);
+        double r2 = a * a + b * b, keep = r2 > 0.98 ? sqrt(0.98 / r2) : 1.0;
+        a *= keep, b *= keep;
+        vec3 dir = vec3_scale(n, -sqrt(1.0 - a * a - b * b));
+        if (s->start_bins > 1)
+            dir = vec3_madd(vec3_madd(dir, t1, a), t2, b);
+        int g = exit_face_walk(tr, s->face_centre[f], dir, f, steps);
         *o = g >= 0 ? g : f;
     }
     return *o;
@@ -597,7 +617,8 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     c = vec3_scale(c, 1.0 / lv->m);
     int faces = tr->poly->face_count;
     int steps = 64 + 4 * (int)sqrt((double)faces);
-    int seed = exit_face_walk(tr, c, lv->b->dir, opposite_face(tr, lv->b->face, steps), steps);
+    int seed =
+        exit_face_walk(tr, c, lv->b->dir, walk_start(tr, lv->b->face, lv->b->dir, steps), steps);
     if (seed < 0)
         seed = exit_face(tr, c, lv->b->dir, lv->b->face);
     if (seed >= 0 && front_candidate(tr, lv, seed))

@@ -19,6 +19,10 @@
 #define TRACE_LABEL(event, edge) ((int32_t)(((uint32_t)(event) << 16) | (uint32_t)(edge)))
 #define TRACE_MAX_FACE_EDGES 65535
 #define TRACE_OPPOSITE_UNKNOWN (-2)
+/* Inward directions per face are binned TRACE_START_BINS × TRACE_START_BINS for the walks'
+ * starts, on casters of at most TRACE_START_BIN_FACES faces (one bin beyond). */
+#define TRACE_START_BINS 4
+#define TRACE_START_BIN_FACES 65536
 
 /* A vertex of a beam polygon in cross-section coordinates, with the geometric path length
  * travelled inside at that point (affine across a parallel beam) and the label of the edge
@@ -130,9 +134,9 @@ typedef struct trace_scratch {
     int stamp_capacity;
     int32_t *vstamp; /* per vertex: projected for the beam with this stamp */
     int vstamp_capacity;
-    int32_t *opposite; /* per face: where the ray from its centre along its inward normal
-                          leaves, TRACE_OPPOSITE_UNKNOWN until a beam needs it */
-    int opposite_capacity;
+    int32_t *opposite; /* per face and direction bin: where the walks from it start
+                          (trace_beam.c), TRACE_OPPOSITE_UNKNOWN until a beam needs it */
+    int opposite_capacity, start_bins;
     vec3 *face_centre;   /* relative to the caster's centre */
     double *face_radius; /* every vertex of the face lies within it of face_centre */
     int face_capacity;
