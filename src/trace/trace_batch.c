@@ -321,11 +321,12 @@ static void flatten_batch(const batcher *bt, const trace_batch *tb, vec3 u, vec3
     vec3 pn = bt->plane->normal, pu = bt->plane_u, pw = bt->plane_w;
     for (int s = 0; s < tb->sample_count; s++) {
         const trace_beam *b = &r->beams[tb->beam_first + s];
+        double inv = on_plane ? 1.0 / vec3_dot(pn, b->dir) : 0.0;
         for (int k = 0; k < tb->vertex_count; k++) {
             vec3 p = r->batch_vertices[tb->vertex_first + s * tb->vertex_count + k];
             double *out = bt->s->flat + 2 * (s * tb->vertex_count + k);
             if (on_plane) {
-                p = vec3_madd(p, b->dir, (bt->plane->d - vec3_dot(pn, p)) / vec3_dot(pn, b->dir));
+                p = vec3_madd(p, b->dir, (bt->plane->d - vec3_dot(pn, p)) * inv);
                 out[0] = vec3_dot(p, pu), out[1] = vec3_dot(p, pw);
             } else {
                 out[0] = vec3_dot(p, u), out[1] = vec3_dot(p, w);
