@@ -284,17 +284,20 @@ static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *p
     }
     vec3 ng = tr->poly->face_planes[pc->face].normal;
     split sp = fresnel_split(tr, flux, b->pol, b->s_axis, b->dir, ng, tr->n_in, 1.0);
-    int first;
-    if (!lift_piece(tr, pc, e1, e2, b->dir, &first))
+    /* The piece is lifted onto the face only for a part that goes on (reflect_on's tests). */
+    bool emit = !sp.tir && !too_small(tr, sp.flux_t);
+    bool reflect = sp.flux_r > 0.0 && k < tr->depth && !too_small(tr, sp.flux_r);
+    int first = tr->s->vtx_count;
+    if ((emit || reflect) && !lift_piece(tr, pc, e1, e2, b->dir, &first))
         return;
     if (!sp.tir) {
         tr->s->path[k] = (trace_event){pc->face, 'T'};
-        vec3 t = refract_dir(b->dir, vec3_neg(ng), tr->n_in, sp.cos_t);
-        if (too_small(tr, sp.flux_t))
+        if (!emit)
             cut(tr, sp.flux_t, &tr->st->cut_by_flux);
         else
-            emit_beam(tr, tr->s->vtx + first, pc->count, t, sp.flux_t, sp.pol_t, pc->mean_path,
-                      k + 1);
+            emit_beam(tr, tr->s->vtx + first, pc->count,
+                      refract_dir(b->dir, vec3_neg(ng), tr->n_in, sp.cos_t), sp.flux_t, sp.pol_t,
+                      pc->mean_path, k + 1);
     }
     if (tr->status == CX_OK)
         reflect_on(tr, b, pc, &sp, first);
