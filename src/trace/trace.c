@@ -230,8 +230,8 @@ static bool setup_caster(trace_tracer *tr, int c)
         !trace_grow((void **)&s->proj, &s->proj_capacity, 2L * p->vertex_count, sizeof *s->proj) ||
         !trace_grow((void **)&s->vstamp, &s->vstamp_capacity, p->vertex_count, sizeof *s->vstamp) ||
         !trace_grow((void **)&s->plane_d, &s->plane_capacity, p->face_count, sizeof *s->plane_d) ||
-        !trace_grow((void **)&s->opposite, &s->opposite_capacity,
-                    (long)p->face_count * start_bins(p), sizeof *s->opposite))
+        !trace_grow((void **)&s->walk_starts, &s->walk_start_capacity,
+                    (long)p->face_count * start_bins(p), sizeof *s->walk_starts))
         return trace_out_of_memory(tr);
     for (int i = 0; i < p->vertex_count; i++)
         s->local[i] = vec3_sub(p->vertices[i], tr->origin);
@@ -245,7 +245,7 @@ static bool setup_caster(trace_tracer *tr, int c)
     }
     s->start_bins = start_bins(p);
     for (long i = 0; i < (long)p->face_count * s->start_bins; i++)
-        s->opposite[i] = TRACE_OPPOSITE_UNKNOWN; /* found when first needed (trace_beam.c) */
+        s->walk_starts[i] = TRACE_START_UNKNOWN; /* found when first needed (trace_beam.c) */
     return build_neighbours(tr);
 }
 

@@ -568,8 +568,8 @@ static int walk_start(trace_tracer *tr, int f, vec3 d, int steps)
         bin = ia * k + ib;
         a = (ia + 0.5) * 2.0 / k - 1.0, b = (ib + 0.5) * 2.0 / k - 1.0;
     }
-    int32_t *o = &s->opposite[(long)f * s->start_bins + bin];
-    if (*o == TRACE_OPPOSITE_UNKNOWN) {
+    int32_t *o = &s->walk_starts[(long)f * s->start_bins + bin];
+    if (*o == TRACE_START_UNKNOWN) {
         double r2 = a * a + b * b, keep = r2 > 0.98 ? sqrt(0.98 / r2) : 1.0;
         a *= keep, b *= keep;
         vec3 dir = vec3_scale(n, -sqrt(1.0 - a * a - b * b));

@@ -18,7 +18,7 @@
  * identify "the same" edge in the beams of different wavelengths. */
 #define TRACE_LABEL(event, edge) ((int32_t)(((uint32_t)(event) << 16) | (uint32_t)(edge)))
 #define TRACE_MAX_FACE_EDGES 65535
-#define TRACE_OPPOSITE_UNKNOWN (-2)
+#define TRACE_START_UNKNOWN (-2)
 /* Inward directions per face are binned TRACE_START_BINS × TRACE_START_BINS for the walks'
  * starts, on casters of at most TRACE_START_BIN_FACES faces (one bin beyond). */
 #define TRACE_START_BINS 4
@@ -134,9 +134,9 @@ typedef struct trace_scratch {
     int stamp_capacity;
     int32_t *vstamp; /* per vertex: projected for the beam with this stamp */
     int vstamp_capacity;
-    int32_t *opposite; /* per face and direction bin: where the walks from it start
-                          (trace_beam.c), TRACE_OPPOSITE_UNKNOWN until a beam needs it */
-    int opposite_capacity, start_bins;
+    int32_t *walk_starts; /* per face and direction bin: where the walks from it start
+                             (trace_beam.c), TRACE_START_UNKNOWN until a beam needs it */
+    int walk_start_capacity, start_bins;
     vec3 *face_centre;   /* relative to the caster's centre */
     double *face_radius; /* every vertex of the face lies within it of face_centre */
     int face_capacity;

@@ -32,7 +32,7 @@ static void scratch_free(trace_scratch *s)
     free(s->pieces);
     free(s->plane_d);
     free(s->face_centre);
-    free(s->opposite);
+    free(s->walk_starts);
     free(s->neighbour);
     free(s->edge_out);
     free(s->edge_offset);
