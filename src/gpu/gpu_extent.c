@@ -71,10 +71,9 @@ static int compare_value(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The flux-weighted quantile q of e[0..n) by value (sorts e). */
-static double weighted_quantile(weighted *e, long n, double total, double q)
+/* The flux-weighted quantile q of e[0..n), sorted by value. */
+static double weighted_quantile(const weighted *e, long n, double total, double q)
 {
-    qsort(e, (size_t)n, sizeof e[0], compare_value);
     double acc = 0.0;
     for (long k = 0; k < n; k++) {
         acc += e[k].flux;
@@ -118,6 +117,7 @@ static cx_status core_box(const gpu_frame_desc *desc, const gpu_plan *plan, doub
     cx_status st = e[0] && e[1] ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
     double q = 0.5 * (1.0 - GPU_EXTENT_FLUX_SHARE);
     for (int a = 0; a < 2 && st == CX_OK; a++) {
+        qsort(e[a], (size_t)n, sizeof e[a][0], compare_value);
         box[a] = weighted_quantile(e[a], n, total, q);
         box[a + 2] = weighted_quantile(e[a], n, total, 1.0 - q);
     }
