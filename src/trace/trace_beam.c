@@ -244,6 +244,15 @@ static bool lift_piece(trace_tracer *tr, const trace_piece *pc, vec3 e1, vec3 e2
     return true;
 }
 
+/* The counter that the reflected part of a piece met at event k is cut by, or NULL when it is
+ * traced on. */
+static long *reflection_cut(const trace_tracer *tr, int k, double flux_r)
+{
+    return k >= tr->depth          ? &tr->st->cut_by_depth
+           : too_small(tr, flux_r) ? &tr->st->cut_by_flux
+                                   : NULL;
+}
+
 /* The reflected part of a piece (its polygon at vtx[first]) goes on, unless cut. */
 static void reflect_on(trace_tracer *tr, const inner_beam *b, const trace_piece *pc,
                        const split *sp, int first)
@@ -251,10 +260,9 @@ static void reflect_on(trace_tracer *tr, const inner_beam *b, const trace_piece 
     int k = b->hits + 1;
     if (!(sp->flux_r > 0.0))
         return;
-    if (k >= tr->depth) {
-        cut(tr, sp->flux_r, &tr->st->cut_by_depth);
-    } else if (too_small(tr, sp->flux_r)) {
-        cut(tr, sp->flux_r, &tr->st->cut_by_flux);
+    long *counter = reflection_cut(tr, k, sp->flux_r);
+    if (counter) {
+        cut(tr, sp->flux_r, counter);
     } else {
         tr->s->path[k] = (trace_event){pc->face, 'R'};
         vec3 ng = tr->poly->face_planes[pc->face].normal;
@@ -284,9 +292,9 @@ static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *p
     }
     vec3 ng = tr->poly->face_planes[pc->face].normal;
     split sp = fresnel_split(tr, flux, b->pol, b->s_axis, b->dir, ng, tr->n_in, 1.0);
-    /* The piece is lifted onto the face only for a part that goes on (reflect_on's tests). */
+    /* The piece is lifted onto the face only for a part that goes on. */
     bool emit = !sp.tir && !too_small(tr, sp.flux_t);
-    bool reflect = sp.flux_r > 0.0 && k < tr->depth && !too_small(tr, sp.flux_r);
+    bool reflect = !reflection_cut(tr, k, sp.flux_r);
     int first = tr->s->vtx_count;
     if ((emit || reflect) && !lift_piece(tr, pc, e1, e2, b->dir, &first))
         return;
