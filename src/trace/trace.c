@@ -222,6 +222,7 @@ static bool setup_caster(trace_tracer *tr, int c)
     tr->origin = vec3_scale(vec3_add(lo, hi), 0.5);
     tr->scale = vec3_length(vec3_sub(hi, lo));
     int cap_radius = s->face_capacity;
+    s->start_bins = start_bins(p);
     if (!trace_grow((void **)&s->face_centre, &s->face_capacity, p->face_count,
                     sizeof *s->face_centre) ||
         !trace_grow((void **)&s->face_radius, &cap_radius, s->face_capacity,
@@ -231,7 +232,7 @@ static bool setup_caster(trace_tracer *tr, int c)
         !trace_grow((void **)&s->vstamp, &s->vstamp_capacity, p->vertex_count, sizeof *s->vstamp) ||
         !trace_grow((void **)&s->plane_d, &s->plane_capacity, p->face_count, sizeof *s->plane_d) ||
         !trace_grow((void **)&s->walk_starts, &s->walk_start_capacity,
-                    (long)p->face_count * start_bins(p), sizeof *s->walk_starts))
+                    (long)p->face_count * s->start_bins, sizeof *s->walk_starts))
         return trace_out_of_memory(tr);
     for (int i = 0; i < p->vertex_count; i++)
         s->local[i] = vec3_sub(p->vertices[i], tr->origin);
@@ -243,7 +244,6 @@ static bool setup_caster(trace_tracer *tr, int c)
         if (p->face_vertex_count[f] > tr->max_face_vertices)
             tr->max_face_vertices = p->face_vertex_count[f];
     }
-    s->start_bins = start_bins(p);
     for (long i = 0; i < (long)p->face_count * s->start_bins; i++)
         s->walk_starts[i] = TRACE_START_UNKNOWN; /* found when first needed (trace_beam.c) */
     return build_neighbours(tr);
