@@ -68,24 +68,33 @@ static int compare_beams(const trace_result *r, const uint64_t *hash, int32_t i,
     return (i > j) - (i < j);
 }
 
-/* Bottom-up merge sort of beam indices (qsort has no context argument). */
+/* Sorts beam indices by compare_beams: a stable radix sort by hash (8 passes of 8 bits; the
+ * beams come sample by sample, so equal hashes stay in sample order), then each run of equal
+ * hashes, a few beams long, by the full comparison. Leaves the result in a. */
 static void sort_beams(const trace_result *r, const uint64_t *hash, int32_t *a, int32_t *tmp, int n)
 {
-    for (int w = 1; w < n; w *= 2) {
-        for (int lo = 0; lo < n; lo += 2 * w) {
-            int mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n;
-            int i = lo, j = mid, k = lo;
-            while (i < mid && j < hi)
-                tmp[k++] = compare_beams(r, hash, a[i], a[j]) <= 0 ? a[i++] : a[j++];
-            while (i < mid)
-                tmp[k++] = a[i++];
-            while (j < hi)
-                tmp[k++] = a[j++];
+    if (n < 2)
+        return;
+    for (int shift = 0; shift < 64; shift += 8) {
+        int count[257] = {0};
+        for (int i = 0; i < n; i++)
+            count[((hash[a[i]] >> shift) & 0xff) + 1]++;
+        if (count[((hash[a[0]] >> shift) & 0xff) + 1] == n)
+            continue; /* every key has this digit */
+        for (int d = 0; d < 256; d++)
+            count[d + 1] += count[d];
+        for (int i = 0; i < n; i++)
+            tmp[count[(hash[a[i]] >> shift) & 0xff]++] = a[i];
+        memcpy(a, tmp, sizeof *a * (size_t)n);
+    }
+    for (int i = 1; i < n; i++) {
+        int32_t x = a[i];
+        int k = i;
+        while (k > 0 && hash[a[k - 1]] == hash[x] && compare_beams(r, hash, a[k - 1], x) > 0) {
+            a[k] = a[k - 1];
+            k--;
         }
-        int32_t *t = a;
-        a = tmp, tmp = t;
-        memcpy(tmp, a,
-               sizeof *a * (size_t)n); /* keep both buffers equal: the caller reads either */
+        a[k] = x;
     }
 }
 
@@ -108,10 +117,17 @@ static void plane_frame(vec3 n, vec3 *u, vec3 *w)
 /* In-plane frame of a polygon's plane, from its Newell normal (outward for our polygons). */
 static void polygon_frame(const vec3 *v, int n, vec3 *u, vec3 *w)
 {
-    vec3 nn = {0, 0, 0};
-    for (int i = 0; i < n; i++)
-        nn = vec3_add(nn, vec3_cross(vec3_sub(v[i], v[0]), vec3_sub(v[(i + 1) % n], v[0])));
+    vec3 nn = {0, 0, 0}; /* the first and last terms of the fan are exactly zero */
+    for (int i = 1; i + 1 < n; i++)
+        nn = vec3_add(nn, vec3_cross(vec3_sub(v[i], v[0]), vec3_sub(v[i + 1], v[0])));
     plane_frame(vec3_normalize(nn), u, w);
+}
+
+/* The in-plane frame of the batch's first beam, in which edge angles are compared. */
+static void batch_frame(const trace_result *r, int first, vec3 *u, vec3 *w)
+{
+    const trace_beam *b0 = &r->beams[first];
+    polygon_frame(r->vertices + b0->vertex_first, b0->vertex_count, u, w);
 }
 
 /* Offset of pseudo-angle a from base, in [0, 4). */
@@ -208,6 +224,22 @@ static bool keeps_order(const cycle *big, const cycle *sub)
     return start >= 0;
 }
 
+/* The offset j with b->label[i] = m->label[(j + i) mod count] for every i, when b's labels are
+ * m's turned (the usual case: neighbouring samples' polygons have the same edges); else -1. */
+static int rotation_of(const int32_t *m, const int32_t *b, int count)
+{
+    int j = find_label(m, count, b[0]);
+    if (j < 0)
+        return -1;
+    for (int i = 1, k = j + 1; i < count; i++, k++) {
+        if (k == count)
+            k = 0;
+        if (m[k] != b[i])
+            return -1;
+    }
+    return j;
+}
+
 /* out = m ∪ b, keeping both cyclic orders; false when no such cycle was found (the labels
  * of two samples disagree about the order of their edges). */
 static bool merge_cycles(const cycle *m, const cycle *b, cycle *out)
@@ -226,16 +258,20 @@ static bool merge_cycles(const cycle *m, const cycle *b, cycle *out)
     return keeps_order(out, m) && keeps_order(out, b);
 }
 
-/* The label cycle of one beam, with edge angles in the batch's plane frame. */
-static void beam_cycle(const trace_result *r, const int32_t *labels, const trace_beam *b, vec3 u,
-                       vec3 w, cycle *out)
+/* The label cycle of one beam, its edge angles not yet set (beam_angles). */
+static void beam_labels(const int32_t *labels, const trace_beam *b, cycle *out)
+{
+    out->count = b->vertex_count;
+    memcpy(out->label, labels + b->vertex_first, sizeof *out->label * (size_t)b->vertex_count);
+}
+
+/* The edge angles of beam b's cycle in the plane frame (u, w). */
+static void beam_angles(const trace_result *r, const trace_beam *b, vec3 u, vec3 w, cycle *out)
 {
     const vec3 *v = r->vertices + b->vertex_first;
     int n = b->vertex_count;
-    out->count = n;
     for (int i = 0; i < n; i++) {
-        vec3 e = vec3_sub(v[(i + 1) % n], v[i]);
-        out->label[i] = labels[b->vertex_first + i];
+        vec3 e = vec3_sub(v[i + 1 < n ? i + 1 : 0], v[i]);
         out->angle[i] = pseudo_angle(vec3_dot(e, u), vec3_dot(e, w));
     }
 }
@@ -244,6 +280,12 @@ static void beam_cycle(const trace_result *r, const int32_t *labels, const trace
  * label, the vertex that starts the next edge it has (a zero-length edge). */
 static void match_vertices(const int32_t *beam_labels, int n, const cycle *m, int32_t *match)
 {
+    int turn = n == m->count ? rotation_of(beam_labels, m->label, n) : -1;
+    if (turn >= 0) { /* the beam has every label, in the cycle's order: no repeats */
+        for (int k = 0; k < n; k++)
+            match[k] = turn + k < n ? turn + k : turn + k - n;
+        return;
+    }
     int any = -1;
     for (int k = 0; k < m->count; k++) {
         match[k] = find_label(beam_labels, n, m->label[k]);
@@ -312,12 +354,15 @@ typedef struct batcher {
 
 /* The matched polygons of a batch in 2-D: on the receiving plane when every beam reaches it
  * (that is where the GPU blends them), else on the exit face. */
-static void flatten_batch(const batcher *bt, const trace_batch *tb, vec3 u, vec3 w)
+static void flatten_batch(const batcher *bt, const trace_batch *tb, int first)
 {
     const trace_result *r = bt->r;
     bool on_plane = true;
     for (int s = 0; s < tb->sample_count; s++)
         on_plane = on_plane && r->beams[tb->beam_first + s].reaches_plane;
+    vec3 u = {0, 0, 0}, w = u;
+    if (!on_plane)
+        batch_frame(r, first, &u, &w);
     vec3 pn = bt->plane->normal, pu = bt->plane_u, pw = bt->plane_w;
     for (int s = 0; s < tb->sample_count; s++) {
         const trace_beam *b = &r->beams[tb->beam_first + s];
@@ -353,29 +398,41 @@ static bool reserve(batcher *bt, int count, long total)
 }
 
 /* The union label cycle of beams [first, first + count), in cyc (storage at s->merged).
- * Stops before a beam whose order cannot be merged; returns how many beams it took. */
-static int batch_cycle(batcher *bt, int first, int count, long total, cycle *cyc, vec3 *u_out,
-                       vec3 *w_out)
+ * Stops before a beam whose order cannot be merged; returns how many beams it took. A beam
+ * whose labels are the cycle's turned leaves it as that beam's own cycle (what merge_cycles
+ * makes of it), so edge angles are only formed where two cycles really differ. */
+static int batch_cycle(batcher *bt, int first, int count, long total, cycle *cyc)
 {
     trace_scratch *s = bt->s;
     const trace_result *r = bt->r;
     cycle m = {s->merged, s->merged_angle, 0},
           tmp = {s->merged + total, s->merged_angle + total, 0};
     cycle b = {s->merged + 2 * total, s->merged_angle + 2 * total, 0};
-    vec3 u, w;
-    const trace_beam *b0 = &r->beams[first];
-    polygon_frame(r->vertices + b0->vertex_first, b0->vertex_count, &u, &w);
-    beam_cycle(r, bt->labels, b0, u, w, &m);
+    vec3 u = {0, 0, 0}, w = u;
+    bool framed = false;
+    int m_beam = first; /* m is this beam's cycle, angles unset; -1: m has its angles */
+    beam_labels(bt->labels, &r->beams[first], &m);
     int taken = 1;
     for (; taken < count; taken++) {
-        beam_cycle(r, bt->labels, &r->beams[first + taken], u, w, &b);
+        const trace_beam *nb = &r->beams[first + taken];
+        beam_labels(bt->labels, nb, &b);
+        if (m.count == b.count && rotation_of(m.label, b.label, b.count) >= 0) {
+            cycle t = m;
+            m = b, b = t;
+            m_beam = first + taken;
+            continue;
+        }
+        if (!framed)
+            batch_frame(r, first, &u, &w), framed = true;
+        if (m_beam >= 0)
+            beam_angles(r, &r->beams[m_beam], u, w, &m), m_beam = -1;
+        beam_angles(r, nb, u, w, &b);
         if (!merge_cycles(&m, &b, &tmp))
             break;
         cycle t = m;
         m = tmp, tmp = t;
     }
     *cyc = m;
-    *u_out = u, *w_out = w;
     return taken;
 }
 
@@ -393,8 +450,7 @@ static int build_batch(batcher *bt, int first, int count)
     if (!reserve(bt, count, total))
         return 0;
     cycle m;
-    vec3 u, w;
-    count = batch_cycle(bt, first, count, total, &m, &u, &w);
+    count = batch_cycle(bt, first, count, total, &m);
     trace_batch *tb = &r->batches[r->batch_count];
     *tb = (trace_batch){.sample_first = r->beams[first].sample,
                         .sample_count = count,
@@ -412,7 +468,7 @@ static int build_batch(batcher *bt, int first, int count)
     /* A blend that is not convex is still drawn: the GPU rasterises the hull of P_a ∪ P_b,
      * which covers every point of every blend, so no energy is lost; only the sweep's edge
      * test is then approximate near the dent. The stats count such pairs. */
-    flatten_batch(bt, tb, u, w);
+    flatten_batch(bt, tb, first);
     for (int i = 0; i + 1 < count; i++)
         if (!blend_convex(s->flat + 2 * i * m.count, s->flat + 2 * (i + 1) * m.count, m.count)) {
             tb->blend_convex = false;
