@@ -278,6 +278,15 @@ static void reflect_on(trace_tracer *tr, const inner_beam *b, const trace_piece 
     }
 }
 
+/* The area-weighted mean path length across a piece, formed when first needed. */
+static double piece_mean_path(const trace_tracer *tr, const trace_piece *pc)
+{
+    double mean = pc->mean_path;
+    if (isnan(mean))
+        trace_polygon_transmitted(tr->s->pts + pc->first, pc->count, 0.0, &mean);
+    return mean;
+}
+
 /* One piece on face g: Fresnel split, the exit beam, and the reflected beam traced on. */
 static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *pc, double flux,
                      vec3 e1, vec3 e2)
@@ -305,7 +314,7 @@ static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *p
         else
             emit_beam(tr, tr->s->vtx + first, pc->count,
                       refract_dir(b->dir, vec3_neg(ng), tr->n_in, sp.cos_t), sp.flux_t, sp.pol_t,
-                      pc->mean_path, k + 1);
+                      piece_mean_path(tr, pc), k + 1);
     }
     if (tr->status == CX_OK)
         reflect_on(tr, b, pc, &sp, first);
@@ -405,9 +414,7 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
         c = spare;
         spare = (trace_pt2 *)a;
     }
-    trace_pt2 *out = s->pts + s->pt_count;
-    memcpy(out, a, sizeof *a * (size_t)n);
-    n = trace_polygon_clean(out, n, tol);
+    n = trace_polygon_clean(a, n, tol, s->pts + s->pt_count);
     return n < 3 ? 0 : n;
 }
 
@@ -433,10 +440,11 @@ static void piece_integrals(trace_tracer *tr, const inner_beam *b, trace_piece *
         double t = t0 + p[i].x * tx + p[i].y * ty;
         p[i].path += t > 0.0 ? t : 0.0;
     }
-    pc->post = trace_polygon_transmitted(p, pc->count, tr->kappa, &pc->mean_path);
-    if (clear)
-        pc->post = pc->pre;
+    /* A clear caster needs the mean path only where the piece leaves (piece_mean_path). */
+    pc->mean_path = NAN;
+    pc->post = clear ? pc->pre : trace_polygon_transmitted(p, pc->count, tr->kappa, &pc->mean_path);
 }
+
 
 static bool reserve_level(trace_tracer *tr, int m)
 {

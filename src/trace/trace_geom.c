@@ -57,16 +57,16 @@ static bool close_pts(const trace_pt2 *a, const trace_pt2 *b, double tol)
 
 /* A vertex whose outgoing edge has (almost) zero length is dropped; the next vertex, which
  * starts the following edge, takes its place, so the labels of real edges survive. */
-int trace_polygon_clean(trace_pt2 *p, int n, double tol)
+int trace_polygon_clean(const trace_pt2 *in, int n, double tol, trace_pt2 *out)
 {
     int m = 0;
     for (int i = 0; i < n; i++) {
-        if (m > 0 && close_pts(&p[m - 1], &p[i], tol))
-            p[m - 1] = p[i];
+        if (m > 0 && close_pts(&out[m - 1], &in[i], tol))
+            out[m - 1] = in[i];
         else
-            p[m++] = p[i];
+            out[m++] = in[i];
     }
-    while (m >= 2 && close_pts(&p[m - 1], &p[0], tol))
+    while (m >= 2 && close_pts(&out[m - 1], &out[0], tol))
         m--;
     return m;
 }

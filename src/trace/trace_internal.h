@@ -77,8 +77,9 @@ static inline bool trace_grow(void **p, int *cap, long need, size_t size)
  * whole polygon is inside (out is not written: in is the result). */
 int trace_clip_halfplane(const trace_pt2 *in, int n, double ax, double ay, double bx, double by,
                          int32_t label, double tol, trace_pt2 *out);
-/* Drops vertices whose outgoing edge is shorter than tol; returns the new count. */
-int trace_polygon_clean(trace_pt2 *p, int n, double tol);
+/* Copies in[0..n) to out less the vertices whose outgoing edge is shorter than tol; returns
+ * the new count. out may be in (in place). */
+int trace_polygon_clean(const trace_pt2 *in, int n, double tol, trace_pt2 *out);
 /* Signed area (counter-clockwise positive). */
 double trace_polygon_area(const trace_pt2 *p, int n);
 /* ∫ exp(−kappa · path) dA over the polygon, exact for path affine across it (kappa ≥ 0);
@@ -106,7 +107,7 @@ typedef struct trace_piece {
     int first, count; /* in trace_scratch.pts */
     double pre;       /* ∫ attenuation at the start of the segment over the cross-section */
     double post;      /* the same at its end, on the target face */
-    double mean_path; /* area-weighted mean path length at the end */
+    double mean_path; /* area-weighted mean path length at the end; NAN until needed */
     bool sliver;      /* too thin to carry on: its flux is counted as cut off */
 } trace_piece;
 

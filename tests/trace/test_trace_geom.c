@@ -67,7 +67,10 @@ static void clipping(void)
     CHECK(trace_clip_halfplane(sq, 4, 2, 0, 2, 1, 7, 0.0, out) == -1); /* all inside */
     /* cleaning drops zero-length edges and keeps the labels of the real ones */
     trace_pt2 dup[5] = {{0, 0, 0, 1}, {1, 0, 0, 2}, {1, 0, 0, 3}, {1, 1, 0, 4}, {0, 1, 0, 5}};
-    CHECK(trace_polygon_clean(dup, 5, 1e-12) == 4);
+    trace_pt2 copy[5];
+    CHECK(trace_polygon_clean(dup, 5, 1e-12, copy) == 4); /* into another buffer */
+    CHECK(copy[1].label == 3 && copy[0].label == 1 && dup[1].label == 2);
+    CHECK(trace_polygon_clean(dup, 5, 1e-12, dup) == 4); /* in place */
     CHECK(dup[1].label == 3 && dup[0].label == 1);
 }
 
