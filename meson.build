@@ -8,6 +8,9 @@ project('caustics', ['c', 'cpp'],
     'warning_level=3',
     'buildtype=debugoptimized',
     'b_ndebug=if-release',
+    # The tracer's inner loop calls the optics and geometry helpers across files: inlined at
+    # link time it runs about 5 % faster (bench trace). Sanitizer and fuzzing builds turn it off.
+    'b_lto=true',
   ])
 
 cc = meson.get_compiler('c')

@@ -72,12 +72,12 @@ run_tests() {
     build_main
     meson test -C build --print-errorlogs --num-processes 2 || rc=1
     configure build-sanitize -Dwerror=true -Db_sanitize=address,undefined -Db_lundef=false \
-        -Dviewer=disabled
+        -Db_lto=false -Dviewer=disabled
     meson compile -C build-sanitize
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         meson test -C build-sanitize --suite unit --print-errorlogs --num-processes 2 || rc=1
     CC=clang CXX=clang++ configure build-fuzz -Dfuzz=true -Db_sanitize=address,undefined \
-        -Db_lundef=false -Dviewer=disabled
+        -Db_lundef=false -Db_lto=false -Dviewer=disabled
     meson compile -C build-fuzz tests/fuzz/fuzz_gltf
     meson test -C build-fuzz --no-rebuild --suite fuzz --print-errorlogs || rc=1
     summary build/meson-logs/testlog.json build-sanitize/meson-logs/testlog.json \
