@@ -244,6 +244,9 @@ static bool setup_caster(trace_tracer *tr, int c)
         if (p->face_vertex_count[f] > tr->max_face_vertices)
             tr->max_face_vertices = p->face_vertex_count[f];
     }
+    if (!trace_grow((void **)&s->face_xy, &s->face_xy_capacity, 2L * (tr->max_face_vertices + 1),
+                    sizeof *s->face_xy))
+        return trace_out_of_memory(tr);
     for (long i = 0; i < (long)p->face_count * s->start_bins; i++)
         s->walk_starts[i] = TRACE_START_UNKNOWN; /* found when first needed (trace_beam.c) */
     return build_neighbours(tr);

@@ -356,20 +356,31 @@ static void bounds2(const trace_pt2 *p, int n, double lo[2], double hi[2])
     }
 }
 
-/* Projects face g's vertices onto the current cross-section, each vertex once per beam. */
-static void project_face(trace_tracer *tr, int g)
+/* Face g projected onto the current cross-section into s->face_xy, its first vertex repeated
+ * at the end, and its bounding box; each caster vertex is projected once per beam. Returns
+ * the face's vertex count. */
+static int project_face(trace_tracer *tr, int g, double lo[2], double hi[2])
 {
     trace_scratch *s = tr->s;
     const scene_polyhedron *p = tr->poly;
     const int *idx = p->face_vertices + p->face_first[g];
-    for (int j = 0; j < p->face_vertex_count[g]; j++) {
+    int k = p->face_vertex_count[g];
+    double *out = s->face_xy;
+    lo[0] = lo[1] = INFINITY, hi[0] = hi[1] = -INFINITY;
+    for (int j = 0; j < k; j++) {
         int v = idx[j];
+        double *q = s->proj + 2 * v;
         if (s->vstamp[v] != s->stamp_now) {
             s->vstamp[v] = s->stamp_now;
-            s->proj[2 * v] = vec3_dot(s->local[v], tr->e1);
-            s->proj[2 * v + 1] = vec3_dot(s->local[v], tr->e2);
+            q[0] = vec3_dot(s->local[v], tr->e1);
+            q[1] = vec3_dot(s->local[v], tr->e2);
         }
+        out[2 * j] = q[0], out[2 * j + 1] = q[1];
+        lo[0] = min2(lo[0], q[0]), hi[0] = max2(hi[0], q[0]);
+        lo[1] = min2(lo[1], q[1]), hi[1] = max2(hi[1], q[1]);
     }
+    out[2 * k] = out[0], out[2 * k + 1] = out[1];
+    return k;
 }
 
 /* Clips the beam's cross-section P (count m, at pts[p_first]) by face g's projection;
@@ -378,16 +389,8 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
                         const double hi[2])
 {
     trace_scratch *s = tr->s;
-    const scene_polyhedron *poly = tr->poly;
-    const int *idx = poly->face_vertices + poly->face_first[g];
-    int k = poly->face_vertex_count[g];
-    project_face(tr, g);
-    double flo[2] = {INFINITY, INFINITY}, fhi[2] = {-INFINITY, -INFINITY};
-    for (int j = 0; j < k; j++) {
-        const double *q = s->proj + 2 * idx[j];
-        flo[0] = min2(flo[0], q[0]), fhi[0] = max2(fhi[0], q[0]);
-        flo[1] = min2(flo[1], q[1]), fhi[1] = max2(fhi[1], q[1]);
-    }
+    double flo[2], fhi[2];
+    int k = project_face(tr, g, flo, fhi);
     if (flo[0] >= hi[0] || fhi[0] <= lo[0] || flo[1] >= hi[1] || fhi[1] <= lo[1])
         return 0;
     /* Ping-pong between the clip buffers, starting from the beam itself, which stays intact. */
@@ -397,8 +400,9 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
     double tol = 1e-12 * max2(hi[0] - lo[0], hi[1] - lo[1]);
     double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
     double hx = 0.5 * (hi[0] - lo[0]), hy = 0.5 * (hi[1] - lo[1]);
+    const double *f = s->face_xy;
     for (int j = 0; j < k && n > 0; j++) {
-        const double *p0 = s->proj + 2 * idx[j], *p1 = s->proj + 2 * idx[j + 1 < k ? j + 1 : 0];
+        const double *p0 = f + 2 * j, *p1 = p0 + 2;
         /* A line with the beam's whole bounding box on its inner side keeps the polygon (what
          * the clip would find vertex by vertex): the box's lowest side value is its centre's
          * less the half-extents weighted by the line's direction. */

@@ -149,6 +149,8 @@ typedef struct trace_scratch {
     int clip_capacity;
     double *proj; /* caster vertices projected onto the current cross-section (x, y pairs) */
     int proj_capacity;
+    double *face_xy; /* one face's projected polygon, its first vertex repeated at the end */
+    int face_xy_capacity;
     vec3 *local; /* caster vertices relative to the caster's centre */
     int local_capacity;
     trace_event *path; /* the path of the beam being traced */

@@ -46,6 +46,7 @@ static void scratch_free(trace_scratch *s)
     free(s->clip_a);
     free(s->clip_b);
     free(s->proj);
+    free(s->face_xy);
     free(s->local);
     free(s->path);
     free(s->labels);
