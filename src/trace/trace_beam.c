@@ -546,15 +546,27 @@ static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int ste
     for (int step = 0; step < steps; step++) {
         vec3 n = p->face_planes[g].normal;
         double den = vec3_dot(n, d);
-        vec3 x = den > 0.0 ? vec3_madd(c, d, (tr->s->plane_d[g] - vec3_dot(n, c)) / den) : c;
         const vec3 *outs = tr->s->edge_out + p->face_first[g];
         const double *offsets = tr->s->edge_offset + p->face_first[g];
         int k = p->face_vertex_count[g], best = -1;
-        double best_s = den > 0.0 ? tol : -INFINITY;
-        for (int j = 0; j < k; j++) {
-            double s = den > 0.0 ? vec3_dot(x, outs[j]) - offsets[j] : vec3_dot(outs[j], d);
-            if (s > best_s)
-                best_s = s, best = j;
+        double best_s;
+        if (den > 0.0) {
+            /* How far the ray's point x = c + d num / den on g's plane lies beyond edge j,
+             * times den: no division on the walk's chain of dependent steps. */
+            double num = tr->s->plane_d[g] - vec3_dot(n, c);
+            best_s = tol * den;
+            for (int j = 0; j < k; j++) {
+                double s = (vec3_dot(c, outs[j]) - offsets[j]) * den + num * vec3_dot(d, outs[j]);
+                if (s > best_s)
+                    best_s = s, best = j;
+            }
+        } else {
+            best_s = -INFINITY;
+            for (int j = 0; j < k; j++) {
+                double s = vec3_dot(outs[j], d);
+                if (s > best_s)
+                    best_s = s, best = j;
+            }
         }
         if (best < 0)
             return g;
