@@ -4,6 +4,9 @@
 // discrete mode (and for polygons too big for the sweep maths) sample j's flat polygon. Each
 // invocation writes its record, its hull and its VkDrawIndirectCommand: no CPU loop.
 //
+// A batch whose analytic records are all small is drawn as its flat polygons instead, one per
+// record and the last record empty (batch_small): what those records would deposit, summed.
+//
 // Energy: a sweep's weights make it deposit exactly half of each sample's flux (sweep.glsl);
 // a flat polygon deposits Φ / A over its area A; a side whose area vanishes (a focus) is
 // spread over the hull or, when the hull vanishes too, splatted into the pixel holding the
@@ -285,6 +288,32 @@ void build_blend(uint r, vec2 phi, inout gpu_sweep rec)
     }
 }
 
+// True when every analytic record of batch b, black ends included, is small (small_record).
+// Each would then deposit its polygons a and b flat with half of each side's flux
+// (build_analytic), which adds up to every sample's polygon with its whole flux: the batch is
+// drawn as that, one flat polygon per sample (build_flat) and the last record empty, so each
+// polygon is covered once, over its own box, instead of twice over the boxes of two sweeps.
+bool batch_small(gpu_batch b)
+{
+    uint v = b.vertex_count, last = b.sample_count;
+    if (pc.mode != GPU_MODE_ANALYTIC || last < 2u || v > uint(GPU_SWEEP_MAX_VERTICES))
+        return false;
+    vec2 pixel = abs(pixel_size());
+    for (uint j = 0u; j <= last; j++) {
+        uint first = b.plane_first + j * v; // P_a, then P_b right after it
+        vec2 origin = plane[first], lo = vec2(0.0), hi = vec2(0.0);
+        for (uint k = 1u; k < 2u * v; k++) {
+            vec2 q = plane[first + k] - origin;
+            lo = min(lo, q);
+            hi = max(hi, q);
+        }
+        vec2 size = (hi - lo) / pixel;
+        if (!(size.x * size.y <= GPU_EXACT_MAX_PIXELS))
+            return false;
+    }
+    return true;
+}
+
 void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
 {
     uint v = b.vertex_count, last = b.sample_count;
@@ -342,10 +371,16 @@ void main()
     rec.reserved = 0.0;
     bool flat_polygon = pc.mode == GPU_MODE_DISCRETE || b.sample_count == 1u ||
                 (pc.mode == GPU_MODE_ANALYTIC && v > GPU_SWEEP_MAX_VERTICES);
+    rec.poly_a = rec.poly_b = b.plane_first;
+    rec.origin = vec2(0.0);
     if (flat_polygon)
         build_flat(r, b, b.sample_count == 1u ? 0u : j, rec);
-    else
+    else if (!batch_small(b))
         build_sweep(r, b, j, rec);
+    else if (j < b.sample_count)
+        build_flat(r, b, j, rec);
+    else
+        draws[r] = uvec4(0u, 0u, 0u, first_instance(r)); // deposits nothing
     uint fan = draws[r].x;
     rec.hull_count = rec.kind != GPU_SWEEP_POLY ? fan : 0u;
     if (jittered_record(rec) && rec.hull_count >= 3u)
