@@ -332,7 +332,7 @@ static void beam_cross_section(trace_tracer *tr, const inner_beam *b, vec3 e1, v
     for (int k = 0; k < m; k++) {
         const trace_vtx *p = &v[m - 1 - k];
         out[k] = (trace_pt2){vec3_dot(p->p, e1), vec3_dot(p->p, e2), p->path,
-                             v[k < m - 1 ? m - 2 - k : m - 1].label};
+                             (k < m - 1 ? p - 1 : v + m - 1)->label};
     }
 }
 
