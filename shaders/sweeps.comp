@@ -298,17 +298,11 @@ bool batch_small(gpu_batch b)
     uint v = b.vertex_count, last = b.sample_count;
     if (pc.mode != GPU_MODE_ANALYTIC || last < 2u || v > uint(GPU_SWEEP_MAX_VERTICES))
         return false;
-    vec2 pixel = abs(pixel_size());
-    for (uint j = 0u; j <= last; j++) {
-        uint first = b.plane_first + j * v; // P_a, then P_b right after it
-        vec2 origin = plane[first], lo = vec2(0.0), hi = vec2(0.0);
-        for (uint k = 1u; k < 2u * v; k++) {
-            vec2 q = plane[first + k] - origin;
-            lo = min(lo, q);
-            hi = max(hi, q);
-        }
-        vec2 size = (hi - lo) / pixel;
-        if (!(size.x * size.y <= GPU_EXACT_MAX_PIXELS))
+    for (uint j = 0u; j <= last; j++) { // the build that follows sets these again
+        g_pa = b.plane_first + j * v;
+        g_pb = g_pa + v;
+        g_origin = plane[g_pa];
+        if (!small_record(v))
             return false;
     }
     return true;
