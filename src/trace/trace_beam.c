@@ -449,7 +449,6 @@ static void piece_integrals(trace_tracer *tr, const inner_beam *b, trace_piece *
     pc->post = clear ? pc->pre : trace_polygon_transmitted(p, pc->count, tr->kappa, &pc->mean_path);
 }
 
-
 static bool reserve_level(trace_tracer *tr, int m)
 {
     trace_scratch *s = tr->s;
