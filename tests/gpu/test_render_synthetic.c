@@ -4,6 +4,7 @@
  *    that translate, converge, stand still, have one sample, or lose a sample in the middle;
  *  - a batch that does not move: the analytic integral equals the flat polygons (the black
  *    ends extrapolate to the same polygon), and both equal Σ c_k Φ_k / A inside;
+ *  - a batch of sweeps a few pixels in size: analytic and discrete deposit the same image;
  *  - one sample under D65 is white (R = G = B) with irradiance Φ / A;
  *  - the direct light is E |cos θ| outside the casters' shadow and 0 inside;
  *  - no NaN or Inf anywhere, and no validation message. */
@@ -401,6 +402,42 @@ static void test_focus(gpu_renderer *r, const optics_samples *samples)
         }
 }
 
+/* A batch whose sweeps are all a few pixels: analytic mode deposits each sample's polygon by
+ * its exact pixel coverage, as discrete mode does, so the two images agree to float rounding
+ * and the energy closes. */
+static void test_small(gpu_renderer *r, const samples3 *o)
+{
+    static synth s;
+    synth_init(&s);
+    vec3 poly[12], down = {0, -1, 0}, dirs[3] = {down, down, down};
+    for (int k = 0; k < 3; k++) /* about 1.5 pixels across, half a pixel apart */
+        ngon(&poly[4 * k], 4, 0.1 + 0.002 * k, -0.2 + 0.001 * k, 0.004, 1.0, 0.3);
+    add_batch(&s, 0, 3, 4, poly, dirs, (double[]){1.0, 2.0, 0.5}, NULL);
+    scene sc = make_scene();
+    gpu_frame_desc f = {.scene = &sc, .trace = &s.tr, .samples = &o->s, .direct_off = true,
+                        .has_extent = true, .extent = {-1, -1, 1, 1}};
+    gpu_image a = {0}, b = {0};
+    gpu_frame_stats st;
+    render(r, &f, &a, &st);
+    CHECK_REL(st.image_flux, s.plane_flux, 0.005);
+    check_image(&a, &st);
+    f.integrate = GPU_INTEGRATE_DISCRETE;
+    render(r, &f, &b, &st);
+    double worst = 0.0, peak = 0.0;
+    long lit = 0;
+    for (long k = 0; k < 3L * a.width * a.height; k++) {
+        worst = fmax(worst, fabs((double)a.rgb[k] - b.rgb[k]));
+        peak = fmax(peak, fabs((double)b.rgb[k]));
+        lit += k % 3 == 0 && b.rgb[k] + b.rgb[k + 1] + b.rgb[k + 2] != 0.0f;
+    }
+    printf("small batch: %ld pixels lit, analytic - discrete at most %.2e of the peak\n", lit,
+           worst / peak);
+    CHECK(lit >= 4 && lit <= 32);
+    CHECK(worst <= 1e-5 * peak);
+    gpu_image_free(&a);
+    gpu_image_free(&b);
+}
+
 int main(void)
 {
     vk_context ctx;
@@ -419,6 +456,7 @@ int main(void)
         test_energy(&r, &o.s);
         test_energy(&r, &d65);
         test_still(&r, &o);
+        test_small(&r, &o);
         test_focus(&r, &o.s);
         test_twin(&r, &o);
         test_white(&r);
