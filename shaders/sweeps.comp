@@ -4,8 +4,7 @@
 // discrete mode (and for polygons too big for the sweep maths) sample j's flat polygon. Each
 // invocation writes its record, its hull and its VkDrawIndirectCommand: no CPU loop.
 //
-// A batch whose analytic records are all small is drawn as its flat polygons instead, one per
-// record and the last record empty (batch_small): what those records would deposit, summed.
+// A sample whose two sweeps are both small is deposited whole by the first of them (shares).
 //
 // Energy: a sweep's weights make it deposit exactly half of each sample's flux (sweep.glsl);
 // a flat polygon deposits Φ / A over its area A; a side whose area vanishes (a focus) is
@@ -137,18 +136,22 @@ bool sub_pixel(uint n)
 
 uint fan_vertices(uint n) { return n >= 3u ? n : 0u; }
 
-// True when P_a ∪ P_b fits in a box of at most GPU_EXACT_MAX_PIXELS pixels.
-bool small_record(uint n)
+// True when the polygons at plane[pa ..] and plane[pb ..] fit together in a box of at most
+// GPU_EXACT_MAX_PIXELS pixels.
+bool small_pair(uint pa, uint pb, uint n)
 {
-    vec2 lo = sweep_point(0u, n), hi = lo;
-    for (uint k = 1u; k < 2u * n; k++) {
-        lo = min(lo, sweep_point(k, n));
-        hi = max(hi, sweep_point(k, n));
+    vec2 origin = plane[pa], lo = vec2(0.0), hi = vec2(0.0);
+    for (uint i = 0u; i < n; i++) {
+        vec2 qa = plane[pa + i] - origin, qb = plane[pb + i] - origin;
+        lo = min(lo, min(qa, qb));
+        hi = max(hi, max(qa, qb));
     }
-    vec2 pixel = abs((pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height)));
-    vec2 size = (hi - lo) / pixel;
+    vec2 size = (hi - lo) / abs(pixel_size());
     return size.x * size.y <= GPU_EXACT_MAX_PIXELS;
 }
+
+// True when the record's P_a ∪ P_b is small (small_pair).
+bool small_record(uint n) { return small_pair(g_pa, g_pb, n); }
 
 // True when P_a = P_b (to float rounding of their size): the sweep deposits (Φ_a + Φ_b) / 2A
 // evenly over P, which is the flat polygon's deposit — so no dispersion at N samples renders
@@ -175,8 +178,10 @@ bool build_exact(inout gpu_sweep rec, uint n, vec2 flux)
     rec.colour_a.w = flux.x != 0.0 ? flux.x / abs(ae_a.x) : 0.0;
     rec.colour_b.w = flux.y != 0.0 ? flux.y / abs(ae_b.x) : 0.0;
     rec.spread = vec2(0.0);
-    vec2 lo = sweep_point(0u, n), hi = lo;
-    for (uint k = 1u; k < 2u * n; k++) {
+    // The box of the sides that deposit (both when neither does).
+    uint from = flux.x != 0.0 || flux.y == 0.0 ? 0u : n, to = flux.y != 0.0 || flux.x == 0.0 ? 2u * n : n;
+    vec2 lo = sweep_point(from, n), hi = lo;
+    for (uint k = from + 1u; k < to; k++) {
         lo = min(lo, sweep_point(k, n));
         hi = max(hi, sweep_point(k, n));
     }
@@ -227,10 +232,15 @@ void write_edges(gpu_sweep rec, uint v)
     }
 }
 
-// Analytic sweep: weights from sweep.glsl, hull, and the singular sides' flat share.
+// Analytic sweep: weights from sweep.glsl, hull, and the singular sides' flat share. Each side
+// deposits half of the flux phi gives it, whichever way the record is drawn.
 void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
 {
     uint v = rec.vertex_count;
+    if (phi == vec2(0.0)) { // both sides deposited elsewhere, or black
+        draws[r] = uvec4(0u, 0u, 0u, first_instance(r));
+        return;
+    }
     if ((small_record(v) || still_record(v)) && build_exact(rec, v, 0.5 * phi)) {
         draws[r] = uvec4(4u, 1u, 0u, first_instance(r));
         return;
@@ -288,24 +298,14 @@ void build_blend(uint r, vec2 phi, inout gpu_sweep rec)
     }
 }
 
-// True when every analytic record of batch b, black ends included, is small (small_record).
-// Each would then deposit its polygons a and b flat with half of each side's flux
-// (build_analytic), which adds up to every sample's polygon with its whole flux: the batch is
-// drawn as that, one flat polygon per sample (build_flat) and the last record empty, so each
-// polygon is covered once, over its own box, instead of twice over the boxes of two sweeps.
-bool batch_small(gpu_batch b)
+// True when both sweeps of sample s of batch b (records s and s + 1) are small. They would
+// each deposit half of its polygon flat by exact pixel coverage (build_analytic); instead
+// record s deposits all of it and record s + 1 none, so the polygon is covered once, over a
+// box of its own. Both records decide it alike.
+bool shares(gpu_batch b, uint s)
 {
-    uint v = b.vertex_count, last = b.sample_count;
-    if (pc.mode != GPU_MODE_ANALYTIC || last < 2u || v > uint(GPU_SWEEP_MAX_VERTICES))
-        return false;
-    for (uint j = 0u; j <= last; j++) { // the build that follows sets these again
-        g_pa = b.plane_first + j * v;
-        g_pb = g_pa + v;
-        g_origin = plane[g_pa];
-        if (!small_record(v))
-            return false;
-    }
-    return true;
+    uint v = b.vertex_count, slot = b.plane_first + s * v; // sweep s: slots s and s + 1
+    return small_pair(slot, slot + v, v) && small_pair(slot + v, slot + 2u * v, v);
 }
 
 void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
@@ -318,10 +318,13 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
     vec4 c = j < last ? beams[b.beam_first + j].colour : vec4(0.0);
     rec.colour_a = vec4(a.rgb, 0.0);
     rec.colour_b = vec4(c.rgb, 0.0);
-    if (pc.mode == GPU_MODE_BLEND)
+    if (pc.mode == GPU_MODE_BLEND) {
         build_blend(r, vec2(a.a, c.a), rec);
-    else
-        build_analytic(r, vec2(a.a, c.a), rec);
+        return;
+    }
+    // Each side's share of its sample's flux: half, or all or none where the sample shares.
+    vec2 w = vec2(j > 0u && shares(b, j - 1u) ? 0.0 : 0.5, j < last && shares(b, j) ? 1.0 : 0.5);
+    build_analytic(r, 2.0 * w * vec2(a.a, c.a), rec);
 }
 
 // Grows a jittered record's convex, counter-clockwise hull by pc.dilate pixels on every side,
@@ -369,12 +372,8 @@ void main()
     rec.origin = vec2(0.0);
     if (flat_polygon)
         build_flat(r, b, b.sample_count == 1u ? 0u : j, rec);
-    else if (!batch_small(b))
-        build_sweep(r, b, j, rec);
-    else if (j < b.sample_count)
-        build_flat(r, b, j, rec);
     else
-        draws[r] = uvec4(0u, 0u, 0u, first_instance(r)); // deposits nothing
+        build_sweep(r, b, j, rec);
     uint fan = draws[r].x;
     rec.hull_count = rec.kind != GPU_SWEEP_POLY ? fan : 0u;
     if (jittered_record(rec) && rec.hull_count >= 3u)
