@@ -179,7 +179,8 @@ bool build_exact(inout gpu_sweep rec, uint n, vec2 flux)
     rec.colour_b.w = flux.y != 0.0 ? flux.y / abs(ae_b.x) : 0.0;
     rec.spread = vec2(0.0);
     // The box of the sides that deposit (both when neither does).
-    uint from = flux.x != 0.0 || flux.y == 0.0 ? 0u : n, to = flux.y != 0.0 || flux.x == 0.0 ? 2u * n : n;
+    uint from = flux.x != 0.0 || flux.y == 0.0 ? 0u : n;
+    uint to = flux.y != 0.0 || flux.x == 0.0 ? 2u * n : n;
     vec2 lo = sweep_point(from, n), hi = lo;
     for (uint k = from + 1u; k < to; k++) {
         lo = min(lo, sweep_point(k, n));
@@ -368,8 +369,6 @@ void main()
     rec.reserved = 0.0;
     bool flat_polygon = pc.mode == GPU_MODE_DISCRETE || b.sample_count == 1u ||
                 (pc.mode == GPU_MODE_ANALYTIC && v > GPU_SWEEP_MAX_VERTICES);
-    rec.poly_a = rec.poly_b = b.plane_first;
-    rec.origin = vec2(0.0);
     if (flat_polygon)
         build_flat(r, b, b.sample_count == 1u ? 0u : j, rec);
     else
