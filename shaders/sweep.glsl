@@ -111,7 +111,7 @@ float sweep_reach(uint n)
 
 // Edge i as an affine function of x: its quadratic in t at x is
 // k.xyz + x.x (g.x, g.y, 0) + x.y (g.z, g.w, 0), scaled by its largest term at the reach;
-// k.w = 1, or everything 0 for a degenerate edge, which must be skipped (the twin's live).
+// k.w = 1, or everything 0 for a degenerate edge, which constrains nothing (the twin's live).
 struct sweep_edge {
     vec4 k;
     vec4 g;
@@ -223,8 +223,14 @@ vec2 sweep_span_moments(float lo, float hi, vec2 hole, uint holes)
     return sweep_interval_moments(lo, min(hi, hole.x)) + sweep_interval_moments(max(lo, hole.y), hi);
 }
 
+// The pieces a allows, or all of them for an edge that is dead.
+bvec3 sweep_or_dead(bvec3 a, bool dead) { return bvec3(a.x || dead, a.y || dead, a.z || dead); }
+
 // (i0, i1) at x in one pass over the edges: per orientation, the intersection of the
 // intervals each edge allows, less their holes; more than one hole falls back to the walk.
+// The loop has no exit: a dead edge (all zeros) allows every t in both orientations, and
+// emptiness is tested after it (a CPU device runs a loop that some pixels leave early under
+// masks, about 10 % slower here).
 vec2 sweep_coverage_edges(vec2 x, uint n, float tol, float reach)
 {
     if (n < 3u || n > uint(SWEEP_MAX_VERTICES) || any(isnan(x)) || any(isinf(x))) return vec2(0.0);
@@ -234,19 +240,18 @@ vec2 sweep_coverage_edges(vec2 x, uint n, float tol, float reach)
     bool live = false;
     for (uint i = 0u; i < n; i++) {
         sweep_edge e = SWEEP_EDGE(i);
-        if (e.k.w == 0.0) continue;
-        live = true;
+        bool dead = e.k.w == 0.0;
+        live = live || !dead;
         vec3 c = sweep_edge_at(e, x);
         vec2 r = sweep_roots(c);
         float u = r.x > 0.0 && r.x < 1.0 ? r.x : 1.0, v = r.y > 0.0 && r.y < 1.0 ? r.y : 1.0;
         float r1 = min(u, v), r2 = max(u, v);
         vec3 m = vec3(0.5 * r1, 0.5 * (r1 + r2), 0.5 * (r2 + 1.0));
         bvec3 pos = greaterThan((c.z * m + c.y) * m + c.x, vec3(0.0));
-        sweep_allow(pos, r1, r2, lo_p, hi_p, hole_p, holes_p);
-        sweep_allow(not(pos), r1, r2, lo_n, hi_n, hole_n, holes_n);
-        if (!(hi_p > lo_p) && !(hi_n > lo_n)) return vec2(0.0);
+        sweep_allow(sweep_or_dead(pos, dead), r1, r2, lo_p, hi_p, hole_p, holes_p);
+        sweep_allow(sweep_or_dead(not(pos), dead), r1, r2, lo_n, hi_n, hole_n, holes_n);
     }
-    if (!live) return vec2(0.0);
+    if (!live || (!(hi_p > lo_p) && !(hi_n > lo_n))) return vec2(0.0); // x is in no P(t)
     if (holes_p > 1u || holes_n > 1u) return sweep_coverage_pieces(x, n, tol, reach);
     return sweep_span_moments(lo_p, hi_p, hole_p, holes_p) +
            sweep_span_moments(lo_n, hi_n, hole_n, holes_n);

@@ -95,7 +95,7 @@ double sweep_reach(const double (*pa)[2], const double (*pb)[2], int n)
  * k = (−cross(ea, ai), −cross(ed, ai) − cross(ea, d), −cross(ed, d)), gx = (−ea_y, −ed_y, 0),
  * gy = (ea_x, ed_x, 0). All are divided by their largest term at the reach (only the sign and
  * roots matter; the scale keeps float from under- or overflowing). A degenerate edge (its
- * endpoints coincide in both P_a and P_b) is all zeros with live = 0, and must be skipped. */
+ * endpoints coincide in both P_a and P_b) is all zeros with live = 0: it constrains nothing. */
 void sweep_edge_affine(const double (*pa)[2], const double (*pb)[2], int n, int i, double tol,
                        double reach, sweep_edge *e)
 {
@@ -228,9 +228,11 @@ void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, dou
     double lo_p = 0.0, hi_p = 1.0, lo_n = 0.0, hi_n = 1.0, hole_p[2] = {2.0, 2.0},
            hole_n[2] = {2.0, 2.0};
     int holes_p = 0, holes_n = 0, live = 0;
+    /* No exit from the loop, as in the shader: a dead edge (all zeros) allows every t in both
+     * orientations, and emptiness is tested after it. */
     for (int i = 0; i < n; i++) {
-        if (!edges[i].live) continue;
-        live = 1;
+        int dead = !edges[i].live;
+        live = live || !dead;
         double c[3], r[2];
         sweep_edge_at(&edges[i], x, c);
         sweep_roots(c, r);
@@ -240,11 +242,12 @@ void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, dou
         double m[3] = {0.5 * r1, 0.5 * (r1 + r2), 0.5 * (r2 + 1.0)};
         int pos[3];
         for (int k = 0; k < 3; k++) pos[k] = (c[2] * m[k] + c[1]) * m[k] + c[0] > 0.0;
-        sweep_allow(pos[0], pos[1], pos[2], r1, r2, &lo_p, &hi_p, hole_p, &holes_p);
-        sweep_allow(!pos[0], !pos[1], !pos[2], r1, r2, &lo_n, &hi_n, hole_n, &holes_n);
-        if (!(hi_p > lo_p) && !(hi_n > lo_n)) return; /* x is in no P(t) */
+        sweep_allow(pos[0] || dead, pos[1] || dead, pos[2] || dead, r1, r2, &lo_p, &hi_p, hole_p,
+                    &holes_p);
+        sweep_allow(!pos[0] || dead, !pos[1] || dead, !pos[2] || dead, r1, r2, &lo_n, &hi_n,
+                    hole_n, &holes_n);
     }
-    if (!live) return;
+    if (!live || (!(hi_p > lo_p) && !(hi_n > lo_n))) return; /* x is in no P(t) */
     /* More than one hole in T+ or T− (rare: x near several edges of a turning polygon):
      * the general walk over all roots. */
     if (holes_p > 1 || holes_n > 1) {

@@ -103,7 +103,8 @@ void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (
 /* Edge i of a sweep as an affine function of the plane point x, formed once per sweep (the
  * GPU's compute pass stores them; each fragment evaluates them): its edge function at x is
  * c0 + c1 t + c2 t² with c = k + x_x (g[0], g[1], 0) + x_y (g[2], g[3], 0), divided by a
- * per-edge scale (only its sign and roots matter). live = 0 marks a degenerate edge, to skip.
+ * per-edge scale (only its sign and roots matter). live = 0 marks a degenerate edge, which
+ * constrains nothing.
  * Coordinates are relative to the sweep's frame: the affine form loses ~|V| · 1e-16 (1e-7 in
  * float) of position to cancellation, so that frame's origin should be near the sweep. */
 typedef struct {
