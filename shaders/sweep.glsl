@@ -230,7 +230,7 @@ bvec3 sweep_or_dead(bvec3 a, bool dead) { return bvec3(a.x || dead, a.y || dead,
 // intervals each edge allows, less their holes; more than one hole falls back to the walk.
 // The loop has no exit: a dead edge (all zeros) allows every t in both orientations, and
 // emptiness is tested after it (a CPU device runs a loop that some pixels leave early under
-// masks, about 10 % slower here).
+// masks, 7-10 % slower on llvmpipe).
 vec2 sweep_coverage_edges(vec2 x, uint n, float tol, float reach)
 {
     if (n < 3u || n > uint(SWEEP_MAX_VERTICES) || any(isnan(x)) || any(isinf(x))) return vec2(0.0);
