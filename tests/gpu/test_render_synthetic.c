@@ -172,6 +172,24 @@ static void pixel_at(const gpu_image *img, const double extent[4], double x, dou
     memcpy(c, &img->rgb[3 * ((long)j * img->width + i)], 3 * sizeof(float));
 }
 
+/* The extent render_both draws. */
+static const double both_extent[4] = {-1, -1, 1, 1};
+
+/* The batches of s over both_extent, direct light off: analytic mode into a (its stats in st),
+ * then discrete mode into b. */
+static void render_both(gpu_renderer *r, synth *s, const optics_samples *samples, gpu_image *a,
+                        gpu_frame_stats *st, gpu_image *b)
+{
+    scene sc = make_scene();
+    gpu_frame_desc f = {.scene = &sc, .trace = &s->tr, .samples = samples, .direct_off = true,
+                        .has_extent = true,
+                        .extent = {both_extent[0], both_extent[1], both_extent[2], both_extent[3]}};
+    render(r, &f, a, st);
+    gpu_frame_stats discrete;
+    f.integrate = GPU_INTEGRATE_DISCRETE;
+    render(r, &f, b, &discrete);
+}
+
 /* Three samples on one unmoving square: analytic = discrete = Σ c_k Φ_k / A inside. */
 static void test_still(gpu_renderer *r, const samples3 *o)
 {
@@ -186,14 +204,9 @@ static void test_still(gpu_renderer *r, const samples3 *o)
         poly[4 * k + 3] = vec3_make(-half, 1, half);
     }
     add_batch(&s, 0, 3, 4, poly, dirs, flux, NULL);
-    scene sc = make_scene();
-    gpu_frame_desc f = {.scene = &sc, .trace = &s.tr, .samples = &o->s, .direct_off = true,
-                        .has_extent = true, .extent = {-1, -1, 1, 1}};
     gpu_image a = {0}, b = {0};
     gpu_frame_stats st;
-    render(r, &f, &a, &st);
-    f.integrate = GPU_INTEGRATE_DISCRETE;
-    render(r, &f, &b, &st);
+    render_both(r, &s, &o->s, &a, &st, &b);
     /* Pixels wholly inside or outside the square agree; on its boundary discrete has the exact
      * pixel coverage and analytic the mean of its jittered samples, within a quarter pixel. */
     double worst = 0.0, worst_edge = 0.0, peak = 0.0;
@@ -214,7 +227,7 @@ static void test_still(gpu_renderer *r, const samples3 *o)
     CHECK(worst <= 1e-4 * peak);
     CHECK(worst_edge <= 0.5 * peak);
     float c[3];
-    pixel_at(&a, f.extent, 0.1, -0.2, c);
+    pixel_at(&a, both_extent, 0.1, -0.2, c);
     for (int ch = 0; ch < 3; ch++) {
         double expect = 0.0;
         for (int k = 0; k < 3; k++)
@@ -413,16 +426,11 @@ static void test_small(gpu_renderer *r, const samples3 *o)
     for (int k = 0; k < 3; k++) /* about 1.5 pixels across, half a pixel apart */
         ngon(&poly[4 * k], 4, 0.1 + 0.002 * k, -0.2 + 0.001 * k, 0.004, 1.0, 0.3);
     add_batch(&s, 0, 3, 4, poly, dirs, (double[]){1.0, 2.0, 0.5}, NULL);
-    scene sc = make_scene();
-    gpu_frame_desc f = {.scene = &sc, .trace = &s.tr, .samples = &o->s, .direct_off = true,
-                        .has_extent = true, .extent = {-1, -1, 1, 1}};
     gpu_image a = {0}, b = {0};
     gpu_frame_stats st;
-    render(r, &f, &a, &st);
+    render_both(r, &s, &o->s, &a, &st, &b);
     CHECK_REL(st.image_flux, s.plane_flux, 0.005);
     check_image(&a, &st);
-    f.integrate = GPU_INTEGRATE_DISCRETE;
-    render(r, &f, &b, &st);
     double worst = 0.0, peak = 0.0;
     long lit = 0;
     for (long k = 0; k < 3L * a.width * a.height; k++) {
