@@ -3,6 +3,7 @@
 # reports that it was not built.
 if glfw_dep.found()
   view_sources = files(
+    'view_ahead.c',
     'view_app.c',
     'view_camera.c',
     'view_draw.c',
@@ -16,7 +17,7 @@ if glfw_dep.found()
   view_lib = static_library('cx_view', view_sources, shader_headers,
     include_directories : [src_inc, shader_inc],
     dependencies : [common_dep, gpu_dep, trace_dep, scene_dep, optics_dep, io_dep, glfw_dep,
-                    stb_dep, vulkan_dep, m_dep])
+                    stb_dep, vulkan_dep, threads_dep, m_dep])
   view_dep = declare_dependency(link_with : view_lib,
     include_directories : src_inc,
     dependencies : [glfw_dep])

@@ -170,21 +170,76 @@ static cx_status auto_exposure(view_app *app, const gpu_frame_desc *f, cx_diag *
     return s;
 }
 
+/* Interactive and benchmark frames: they show a preview while the light or the gem moves,
+ * and trace the moving light ahead (view_ahead.c). Other scripted runs trace and render in
+ * full in the frame that asked, so their screenshots are comparable. */
+static bool motion_frames(const view_app *app) { return !app->scripted || app->desc.bench; }
+
+static void trace_failed(view_app *app, const cx_diag *d)
+{
+    snprintf(app->message, sizeof app->message, "%s", d->message);
+    app->message_error = true;
+    diag_print(d);
+}
+
+/* Whether the light's direction is all that changed since the latest trace, which succeeded:
+ * then the new direction can be traced ahead. */
+static bool light_only(const view_app *app)
+{
+    const view_settings *a = &app->set, *b = &app->traced;
+    return motion_frames(app) && app->world.trace_ok && app->world.has_samples &&
+           app->world.scene.light_count > 0 && !app->need_mesh &&
+           a->wavelengths == b->wavelengths && a->depth == b->depth &&
+           a->dispersion_scale == b->dispersion_scale &&
+           a->polarization_off == b->polarization_off && a->gem_angle == b->gem_angle;
+}
+
+/* The trace that ran ahead, if any, becomes the world's: its caustic is this frame's. */
+static void take_ahead(view_app *app, view_timing *t)
+{
+    cx_diag d = {0};
+    if (!view_ahead_take(&app->ahead, &app->world, &d))
+        return;
+    if (!app->world.trace_ok)
+        trace_failed(app, &d);
+    t->retraced = true;
+    t->trace_ms = app->world.trace_ms;
+    app->need_plane = true;
+}
+
+static bool start_ahead(view_app *app)
+{
+    cx_diag d = {0};
+    vec3 direction = view_world_light_direction(&app->world, &app->set);
+    if (view_ahead_start(&app->ahead, &app->world, &app->set, direction, app->trace_threads,
+                         &d) != CX_OK)
+        return false; /* traced in this frame instead */
+    app->traced = app->set;
+    app->need_trace = false;
+    return true;
+}
+
 /* Re-trace and re-integrate, each at most once, whatever this frame's events asked. */
 static cx_status update_caustic(view_app *app, view_timing *t, cx_diag *d)
 {
+    bool ahead = false;
+    if (app->need_trace && light_only(app)) {
+        take_ahead(app, t);
+        ahead = start_ahead(app);
+    }
     if (app->need_trace) {
+        take_ahead(app, t); /* the world may change now */
         view_world_pose(&app->world, &app->set);
         cx_diag trace_d = {0};
-        if (view_world_trace(&app->world, &app->set, app->trace_threads, &trace_d) != CX_OK) {
-            snprintf(app->message, sizeof app->message, "%s", trace_d.message);
-            app->message_error = true;
-            diag_print(&trace_d);
-        }
+        if (view_world_trace(&app->world, &app->set, app->trace_threads, &trace_d) != CX_OK)
+            trace_failed(app, &trace_d);
+        app->traced = app->set;
         t->retraced = true;
         t->trace_ms = app->world.trace_ms;
         app->need_trace = false;
         app->need_plane = true;
+    } else if (!ahead) {
+        take_ahead(app, t); /* the light has stopped: its last direction */
     }
     if (app->need_mesh || app->need_plane || app->need_exposure) /* frames may still sample */
         keep_gpu_ms(app, view_gpu_wait(&app->ctx, &app->g));
@@ -207,7 +262,7 @@ static cx_status update_caustic(view_app *app, view_timing *t, cx_diag *d)
      * keeps the frame's integration mode: a discrete preview renders about 3 times faster on
      * lavapipe, but breaks every spectral streak into its samples exactly while the user
      * watches the rainbow move. */
-    bool preview = t->retraced && (!app->scripted || app->desc.bench);
+    bool preview = t->retraced && motion_frames(app);
     gpu_renderer *target = preview ? &app->preview : &app->plane;
     if (app->bound != target) { /* the view has finished sampling: waited for above */
         view_gpu_bind_plane(&app->ctx, &app->g, gpu_renderer_plane_view(target));
@@ -369,8 +424,8 @@ static bool busy(view_app *app)
 {
     int fw, fh;
     glfwGetFramebufferSize(app->window, &fw, &fh);
-    bool work = app->need_trace || app->need_plane || app->need_mesh || app->need_draw ||
-                app->want_screenshot;
+    bool work = app->need_trace || app->ahead.running || app->need_plane || app->need_mesh ||
+                app->need_draw || app->want_screenshot;
     return work && fw > 0 && fh > 0; /* minimised: nothing can be drawn until it is restored */
 }
 
@@ -413,7 +468,7 @@ static cx_status frame(view_app *app, cx_diag *d)
     double t0 = now_ms();
     wait_or_poll(app);
     apply_script(app);
-    if (app->refine_pending && !app->need_trace &&
+    if (app->refine_pending && !app->need_trace && !app->ahead.running &&
         now_ms() * 1e-3 >= app->preview_s + VIEW_REFINE_S) {
         app->need_plane = true; /* motion has stopped: the full image replaces the preview */
         app->refine_pending = false;
@@ -460,6 +515,7 @@ static void close_all(view_app *app)
     view_gpu_destroy(&app->ctx, &app->g);
     if (app->has_swapchain)
         vk_swapchain_destroy(&app->ctx, &app->sc);
+    view_ahead_free(&app->ahead); /* before the world it reads */
     gpu_renderer_destroy(&app->preview);
     gpu_renderer_destroy(&app->plane);
     vk_context_destroy(&app->ctx);

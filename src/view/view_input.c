@@ -84,10 +84,14 @@ static bool is_gltf(const char *path)
 void view_drop(view_app *app, const char *path)
 {
     cx_diag d = {0};
-    if (!is_gltf(path))
+    if (!is_gltf(path)) {
         diag_fail(&d, CX_INPUT, "%s: not a .gltf or .glb file", path);
-    else
+    } else {
+        cx_diag ahead = {0}; /* the trace running ahead reads the world: it ends first */
+        if (view_ahead_take(&app->ahead, &app->world, &ahead))
+            app->need_plane = true;
         view_world_load(&app->world, &app->desc, path, &d);
+    }
     if (d.status != CX_OK) {
         diag_print(&d); /* the current scene stays */
         set_message(app, true, d.message);

@@ -2,6 +2,7 @@
 #ifndef CAUSTICS_VIEW_INTERNAL_H
 #define CAUSTICS_VIEW_INTERNAL_H
 
+#include <pthread.h>
 #include <stdbool.h>
 
 #include "gpu/gpu_render.h"
@@ -100,11 +101,46 @@ cx_status view_world_load(view_world *w, const view_desc *desc, const char *path
 void view_world_free(view_world *w);
 /* The light direction and the gem's rotation from the settings, applied to the scene. */
 void view_world_pose(view_world *w, const view_settings *s);
+/* The direction light 0 travels for the settings' azimuth and zenith angle. */
+vec3 view_world_light_direction(const view_world *w, const view_settings *s);
+/* What view_world_trace traces, for scene sc (w's scene or a copy of it) with w's samples
+ * and n(λ). */
+trace_desc view_world_trace_desc(const view_world *w, const scene *sc, const view_settings *s,
+                                 int threads);
 /* Light azimuth and zenith angle of the scene's light as loaded. */
 void view_world_light_angles(const view_world *w, double *azimuth, double *zenith);
 /* Samples and trace for the settings, on `threads` threads; on failure trace_ok is false
  * (and d says why). */
 cx_status view_world_trace(view_world *w, const view_settings *s, int threads, cx_diag *d);
+
+/* ---- the trace of a light that moves (view_ahead.c) ---------------------------------- */
+/* While the light moves, each frame traces its new direction on a worker thread and renders
+ * the caustic of the direction traced in the frame before: on a CPU device, rasterising the
+ * preview keeps about one core busy, and the trace takes the other. The caustic and the
+ * shadow then lag the light by one frame, and stay consistent with each other: the world's
+ * light 0 is set to the traced direction when its result is taken. */
+typedef struct view_ahead {
+    pthread_t thread;
+    bool running, threaded; /* threaded: on its own thread, to be joined */
+    scene scene;          /* the world's scene, light 0 the direction being traced */
+    scene_light *lights;  /* its own copy of the lights */
+    int light_capacity;
+    trace_desc desc;
+    trace_result result;  /* exchanged with the world's when taken */
+    cx_status status;
+    cx_diag diag;
+    double ms;
+} view_ahead;
+
+/* Starts tracing w's scene with light 0 travelling along direction, with w's samples and
+ * n(λ) and s's depth and polarisation. Until view_ahead_take, nothing may change w's
+ * casters, samples or n(λ) (the worker reads them), nor its trace. */
+cx_status view_ahead_start(view_ahead *a, const view_world *w, const view_settings *s,
+                           vec3 direction, int threads, cx_diag *d);
+/* Waits for the running trace, if any (false when none ran). Its result becomes w's trace
+ * and its direction w's light 0; a failure leaves w->trace_ok false and says why in d. */
+bool view_ahead_take(view_ahead *a, view_world *w, cx_diag *d);
+void view_ahead_free(view_ahead *a);
 
 /* ---- GPU side (view_gpu.c, view_draw.c) ----------------------------------------------- */
 
@@ -221,6 +257,8 @@ typedef struct view_app {
     bool has_swapchain;
     view_gpu g;
     view_world world;
+    view_ahead ahead;      /* the trace of the light's latest direction, while it moves */
+    view_settings traced;  /* the settings of the latest trace started */
     view_settings set;
     view_camera camera;
     view_script script;

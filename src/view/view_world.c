@@ -156,7 +156,7 @@ static void pose_gem(view_world *w, double angle)
     }
 }
 
-void view_world_pose(view_world *w, const view_settings *s)
+vec3 view_world_light_direction(const view_world *w, const view_settings *s)
 {
     vec3 u, v, n = w->scene.plane.normal;
     scene_plane_basis(&w->scene.plane, &u, &v);
@@ -164,8 +164,13 @@ void view_world_pose(view_world *w, const view_settings *s)
     vec3 towards = vec3_scale(n, cos(s->light_zenith));
     towards = vec3_madd(towards, u, sz * cos(s->light_azimuth));
     towards = vec3_madd(towards, v, sz * sin(s->light_azimuth));
+    return vec3_neg(vec3_normalize(towards));
+}
+
+void view_world_pose(view_world *w, const view_settings *s)
+{
     if (w->scene.light_count > 0)
-        w->scene.lights[0].direction = vec3_neg(vec3_normalize(towards));
+        w->scene.lights[0].direction = view_world_light_direction(w, s);
     pose_gem(w, s->gem_angle);
 }
 
@@ -193,18 +198,24 @@ static cx_status make_samples(view_world *w, const view_settings *s, cx_diag *d)
     return CX_OK;
 }
 
+trace_desc view_world_trace_desc(const view_world *w, const scene *sc, const view_settings *s,
+                                 int threads)
+{
+    return (trace_desc){.scene = sc,
+                        .samples = &w->samples,
+                        .ior = w->used_iors,
+                        .depth = s->depth,
+                        .polarization_off = s->polarization_off,
+                        .plane_only = true, /* the view shows the plane's caustic only */
+                        .threads = threads};
+}
+
 cx_status view_world_trace(view_world *w, const view_settings *s, int threads, cx_diag *d)
 {
     w->trace_ok = false;
     if (make_samples(w, s, d) != CX_OK)
         return d->status;
-    trace_desc desc = {.scene = &w->scene,
-                       .samples = &w->samples,
-                       .ior = w->used_iors,
-                       .depth = s->depth,
-                       .polarization_off = s->polarization_off,
-                       .plane_only = true, /* the view shows the plane's caustic only */
-                       .threads = threads};
+    trace_desc desc = view_world_trace_desc(w, &w->scene, s, threads);
     double t0 = now_ms();
     cx_status st = trace_run(&desc, &w->trace, d);
     w->trace_ms = now_ms() - t0;

@@ -9,3 +9,12 @@ if glfw_dep.found() and xvfb_run.found()
             meson.current_build_dir()],
     env : ['CAUSTICS_VALIDATION=1'], suite : 'gpu', timeout : 600)
 endif
+
+# The trace a moving light runs ahead on a worker thread (src/view/view_ahead.c): no window.
+if glfw_dep.found()
+  test('view_ahead',
+    executable('test_view_ahead', 'test_view_ahead.c',
+      include_directories : test_inc,
+      dependencies : [view_dep, trace_dep, scene_dep, common_dep, vulkan_dep]),
+    args : [models_dir], suite : 'unit', timeout : 120)
+endif
