@@ -223,6 +223,18 @@ vec2 sweep_span_moments(float lo, float hi, vec2 hole, uint holes)
     return sweep_interval_moments(lo, min(hi, hole.x)) + sweep_interval_moments(max(lo, hole.y), hi);
 }
 
+// Whether c.x + c.y t + c.z t² is > 0 on each of the pieces [0, r1], [r1, r2], [r2, 1] that
+// its roots in (0, 1) cut (in_u, in_v: which of sweep_roots' two lie there; a missing one is
+// 1, so its pieces are empty and take the sign before them). Just after 0 the sign is that of
+// the first nonzero coefficient, and each root in (0, 1) changes it: a double root counts
+// twice. A dead edge (all zeros) is > 0 nowhere, as its value at any t would say.
+bvec3 sweep_piece_signs(vec3 c, bool in_u, bool in_v)
+{
+    bool first = (c.x != 0.0 ? c.x : c.y != 0.0 ? c.y : c.z) > 0.0;
+    bool second = (in_u || in_v) != first;
+    return bvec3(first, second, in_u && in_v ? first : second);
+}
+
 // The pieces a allows, or all of them for an edge that is dead.
 bvec3 sweep_or_dead(bvec3 a, bool dead) { return bvec3(a.x || dead, a.y || dead, a.z || dead); }
 
@@ -244,10 +256,10 @@ vec2 sweep_coverage_edges(vec2 x, uint n, float tol, float reach)
         live = live || !dead;
         vec3 c = sweep_edge_at(e, x);
         vec2 r = sweep_roots(c);
-        float u = r.x > 0.0 && r.x < 1.0 ? r.x : 1.0, v = r.y > 0.0 && r.y < 1.0 ? r.y : 1.0;
+        bool in_u = r.x > 0.0 && r.x < 1.0, in_v = r.y > 0.0 && r.y < 1.0;
+        float u = in_u ? r.x : 1.0, v = in_v ? r.y : 1.0;
         float r1 = min(u, v), r2 = max(u, v);
-        vec3 m = vec3(0.5 * r1, 0.5 * (r1 + r2), 0.5 * (r2 + 1.0));
-        bvec3 pos = greaterThan((c.z * m + c.y) * m + c.x, vec3(0.0));
+        bvec3 pos = sweep_piece_signs(c, in_u, in_v);
         sweep_allow(sweep_or_dead(pos, dead), r1, r2, lo_p, hi_p, hole_p, holes_p);
         sweep_allow(sweep_or_dead(not(pos), dead), r1, r2, lo_n, hi_n, hole_n, holes_n);
     }

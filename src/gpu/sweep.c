@@ -217,6 +217,16 @@ static void sweep_span_moments(double lo, double hi, const double hole[2], int h
     m[1] = m0[1] + m1[1];
 }
 
+/* Whether the edge's quadratic is > 0 on each of its three pieces: the sign just after 0 is
+ * that of the first nonzero coefficient, and each root in (0, 1) changes it (a double root
+ * twice). No evaluation at the pieces' midpoints: the roots already say where it changes. */
+static void sweep_piece_signs(const double c[3], int in_u, int in_v, int pos[3])
+{
+    pos[0] = (c[0] != 0.0 ? c[0] : c[1] != 0.0 ? c[1] : c[2]) > 0.0;
+    pos[1] = (in_u || in_v) != pos[0];
+    pos[2] = in_u && in_v ? pos[0] : pos[1];
+}
+
 void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, double *i0,
                           double *i1)
 {
@@ -237,11 +247,11 @@ void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, dou
         sweep_edge_at(&edges[i], x, c);
         sweep_roots(c, r);
         /* Its roots in (0, 1), in order; a missing one is 1, making its pieces empty. */
-        double u = r[0] > 0.0 && r[0] < 1.0 ? r[0] : 1.0, v = r[1] > 0.0 && r[1] < 1.0 ? r[1] : 1.0;
+        int in_u = r[0] > 0.0 && r[0] < 1.0, in_v = r[1] > 0.0 && r[1] < 1.0;
+        double u = in_u ? r[0] : 1.0, v = in_v ? r[1] : 1.0;
         double r1 = min2(u, v), r2 = max2(u, v);
-        double m[3] = {0.5 * r1, 0.5 * (r1 + r2), 0.5 * (r2 + 1.0)};
         int pos[3];
-        for (int k = 0; k < 3; k++) pos[k] = (c[2] * m[k] + c[1]) * m[k] + c[0] > 0.0;
+        sweep_piece_signs(c, in_u, in_v, pos);
         sweep_allow(pos[0] || dead, pos[1] || dead, pos[2] || dead, r1, r2, &lo_p, &hi_p, hole_p,
                     &holes_p);
         sweep_allow(!pos[0] || dead, !pos[1] || dead, !pos[2] || dead, r1, r2, &lo_n, &hi_n,

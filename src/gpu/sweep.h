@@ -127,7 +127,8 @@ void sweep_edges_build(const double (*pa)[2], const double (*pb)[2], int n, doub
 
 /* (i0, i1) at x from a sweep's edges, in one pass over them: per orientation (all e_i > 0,
  * or all <= 0), each edge allows the pieces of [0, 1] between its own roots (stable quadratic
- * roots) where it has that sign, each piece tested at its midpoint. That is an interval, or
+ * roots) where it has that sign: the sign of its first nonzero coefficient just after 0,
+ * changed at each root in (0, 1), so no piece is evaluated. That is an interval, or
  * [0, 1] with one hole when the edge is negative only between its roots; T± is the
  * intersection: an interval less the holes. With more than one hole in T+ or T− (x near
  * several edges of a turning polygon; rare) it calls sweep_coverage_pieces. Bounded work,
