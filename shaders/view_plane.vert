@@ -7,7 +7,7 @@
 
 #include "view_common.glsl"
 
-layout(location = 0) out vec2 v_ab; // absolute plane coordinates
+layout(location = 0) out vec2 v_st; // where in the caustic's extent: 0..1 across it
 
 void main()
 {
@@ -20,6 +20,6 @@ void main()
     float ys[4] = float[](fr.quad.y - h, fr.extent.y, fr.extent.w, fr.quad.y + h);
     vec2 ab = vec2(xs[ij.x], ys[ij.y]);
     vec3 world = fr.plane_n.xyz * fr.plane_n.w + fr.plane_u.xyz * ab.x + fr.plane_v.xyz * ab.y;
-    v_ab = ab;
+    v_st = (ab - fr.extent.xy) / (fr.extent.zw - fr.extent.xy); // affine: exact per vertex
     gl_Position = view_proj() * vec4(world, 1.0);
 }

@@ -5,7 +5,6 @@
 
 #include "view_common.glsl"
 
-layout(location = 0) in vec2 v_ab;
 layout(location = 0) out vec4 out_colour;
 
 void main() { out_colour = vec4(view_tone_map(fr.direct.rgb), 1.0); }

@@ -68,10 +68,12 @@ static void record_scene(VkCommandBuffer cmd, const view_gpu *g, const vk_swapch
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, g->layout, 0, 1, &slot->set,
                             0, NULL);
     /* The plane's 3 × 3 cells (view_plane.vert): the eight around the extent, then the
-     * extent with the caustic. */
-    VkPipeline plane[2] = {g->plane_direct, g->plane};
+     * extent with the caustic, or with the direct light alone before there is one. */
+    bool caustic = desc->frame->quad[3] > 0.5f;
+    VkPipeline plane[2] = {g->plane_direct, caustic ? g->plane : g->plane_direct};
     for (int k = 0; k < 2; k++) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, plane[k]);
+        if (k == 0 || caustic)
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, plane[k]);
         vkCmdSetDepthTestEnable(cmd, desc->plane_depth ? VK_TRUE : VK_FALSE);
         vkCmdSetDepthWriteEnable(cmd, desc->plane_depth ? VK_TRUE : VK_FALSE);
         if (k == 0) {
