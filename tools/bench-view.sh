@@ -85,10 +85,13 @@ for line in open(sys.argv[1]):
     label, binary, js = line.rstrip("\n").split("\t", 2)
     runs.setdefault((label, binary), []).append(json.loads(js))
 print(f"\nmedian over {sys.argv[2]} round(s), ms:")
-print(f"{'server':8} {'orbit':>7} {'light':>7} {'idle':>7}  binary")
+print("(cpu: this process's CPU time per frame, all threads; - where a binary does not report it)")
+keys = ("orbit_median_ms", "light_median_ms", "idle_median_ms", "orbit_cpu_median_ms",
+        "light_cpu_median_ms")
+print(f"{'server':8} {'orbit':>7} {'light':>7} {'idle':>7} {'cpu orb':>7} {'cpu lgt':>7}  binary")
 for (label, binary), rs in runs.items():
-    m = [statistics.median(r[k] for r in rs)
-         for k in ("orbit_median_ms", "light_median_ms", "idle_median_ms")]
-    print(f"{label:8} {m[0]:7.2f} {m[1]:7.2f} {m[2]:7.2f}  {binary}")
+    m = [statistics.median(r[k] for r in rs) if all(k in r for r in rs) else None for k in keys]
+    cells = " ".join(f"{v:7.2f}" if v is not None else f"{'-':>7}" for v in m)
+    print(f"{label:8} {cells}  {binary}")
 EOF
 fi

@@ -20,6 +20,13 @@
 #include "io/image.h"
 #include "view/view_internal.h"
 
+static double cpu_ms(void) /* every thread of the process: the tracer's, the driver's */
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
+}
+
 static double now_ms(void)
 {
     struct timespec t;
@@ -465,7 +472,7 @@ static bool finished(const view_app *app)
 
 static cx_status frame(view_app *app, cx_diag *d)
 {
-    double t0 = now_ms();
+    double t0 = now_ms(), c0 = cpu_ms();
     wait_or_poll(app);
     apply_script(app);
     if (app->refine_pending && !app->need_trace && !app->ahead.running &&
@@ -485,6 +492,7 @@ static cx_status frame(view_app *app, cx_diag *d)
     if (!t.drawn)
         flush_present(app); /* nothing followed the last frame: show it now */
     t.frame_ms = now_ms() - t0;
+    t.cpu_ms = cpu_ms() - c0;
     t.wavelengths = app->world.has_samples ? app->world.samples.count : 0;
     t.depth = app->set.depth;
     t.integrate = app->set.integrate;

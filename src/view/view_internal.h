@@ -232,6 +232,7 @@ typedef struct view_timing {
     double plane_ms;      /* re-integration on the GPU, wall time, 0 when not redone */
     double plane_gpu_ms;  /* ... its GPU time */
     double view_gpu_ms;   /* the view pass's GPU time (of an earlier drawn frame) */
+    double cpu_ms;        /* CPU time of all the process's threads during the iteration */
     bool drawn, retraced, reintegrated;
     int wavelengths, depth;
     gpu_integrate integrate;

@@ -94,6 +94,7 @@ static void write_frame(json_writer *w, const view_timing *t)
     json_kv_number(w, "plane_ms", t->plane_ms);
     json_kv_number(w, "plane_gpu_ms", t->plane_gpu_ms);
     json_kv_number(w, "view_gpu_ms", t->view_gpu_ms);
+    json_kv_number(w, "cpu_ms", t->cpu_ms);
     json_kv_int(w, "wavelengths", t->wavelengths);
     json_kv_int(w, "depth", t->depth);
     json_kv_string(w, "mode", view_mode_name(t->integrate));
@@ -188,22 +189,29 @@ void view_bench_report(const view_app *app)
     json_kv_int(&w, "depth", app->set.depth);
     json_kv_string(&w, "mode", view_mode_name(app->set.integrate));
     json_kv_bool(&w, "vsync", app->desc.vsync);
-    size_t frame = offsetof(view_timing, frame_ms);
+    size_t frame = offsetof(view_timing, frame_ms), cpu = offsetof(view_timing, cpu_ms);
     json_kv_number(&w, "orbit_median_ms", median_ms(app, ORBIT_START, LIGHT_START, frame));
     json_kv_number(&w, "orbit_view_gpu_median_ms",
                    median_ms(app, ORBIT_START, LIGHT_START, offsetof(view_timing, view_gpu_ms)));
-    json_kv_number(&w, "light_median_ms", median_ms(app, LIGHT_START, IDLE_START, frame));
+    json_kv_number(&w, "orbit_cpu_median_ms", median_ms(app, ORBIT_START, LIGHT_START, cpu));
+    /* The frames that show a new light direction: the trace runs a frame ahead (view_ahead.c),
+     * so the first light frame only starts it, and the first idle frame shows the last. */
+    long light = LIGHT_START + 1, idle = IDLE_START + 1;
+    json_kv_number(&w, "light_median_ms", median_ms(app, light, idle, frame));
     /* what a light frame is made of: the trace, the preview's integration (wall and GPU
-     * time), and the view pass's GPU time */
+     * time), and the view pass's GPU time; and the CPU time of all this process's threads
+     * (the tracer's, the Vulkan driver's), which the host's other load does not inflate as
+     * it does wall times */
     json_kv_number(&w, "light_trace_median_ms",
-                   median_ms(app, LIGHT_START, IDLE_START, offsetof(view_timing, trace_ms)));
+                   median_ms(app, light, idle, offsetof(view_timing, trace_ms)));
     json_kv_number(&w, "light_plane_median_ms",
-                   median_ms(app, LIGHT_START, IDLE_START, offsetof(view_timing, plane_ms)));
+                   median_ms(app, light, idle, offsetof(view_timing, plane_ms)));
     json_kv_number(&w, "light_plane_gpu_median_ms",
-                   median_ms(app, LIGHT_START, IDLE_START, offsetof(view_timing, plane_gpu_ms)));
+                   median_ms(app, light, idle, offsetof(view_timing, plane_gpu_ms)));
     json_kv_number(&w, "light_view_gpu_median_ms",
-                   median_ms(app, LIGHT_START, IDLE_START, offsetof(view_timing, view_gpu_ms)));
-    json_kv_number(&w, "idle_median_ms", median_ms(app, IDLE_START, REDRAW_START, frame));
+                   median_ms(app, light, idle, offsetof(view_timing, view_gpu_ms)));
+    json_kv_number(&w, "light_cpu_median_ms", median_ms(app, light, idle, cpu));
+    json_kv_number(&w, "idle_median_ms", median_ms(app, idle, REDRAW_START, frame));
     json_kv_number(&w, "redraw_median_ms", median_ms(app, REDRAW_START, BENCH_END, frame));
     json_object_end(&w);
     json_finish(&w);
