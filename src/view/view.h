@@ -6,8 +6,10 @@
  *
  * Work per frame follows DESIGN §9: camera motion only redraws the view (the caustic is a
  * plane-space texture that stays on the GPU); a light, gem or setting change re-traces and
- * re-integrates once in that frame, however many events arrived; with nothing to do the loop
- * sleeps in glfwWaitEvents. A script (view_script_load) replays timed actions through the same
+ * re-integrates once in that frame, however many events arrived, except that while the light
+ * alone moves (interactively or in the benchmark) its new direction is traced on a worker
+ * thread as the frame shows the direction before it (view_ahead.c); with nothing to do the
+ * loop sleeps in glfwWaitEvents. A script (view_script_load) replays timed actions through the same
  * code paths as the mouse, the keyboard and drag-and-drop, so tests and benchmarks are
  * reproducible. */
 #ifndef CAUSTICS_VIEW_H
