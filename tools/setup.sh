@@ -72,7 +72,7 @@ run_tests() {
     build_main
     meson test -C build --print-errorlogs --num-processes 2 || rc=1
     configure build-sanitize -Dwerror=true -Db_sanitize=address,undefined -Db_lundef=false \
-        -Db_lto=false -Dviewer=disabled
+        -Db_lto=false -Dviewer=auto # the viewer's unit test (its worker thread) runs here too
     meson compile -C build-sanitize
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         meson test -C build-sanitize --suite unit --print-errorlogs --num-processes 2 || rc=1
