@@ -2,23 +2,13 @@
  * (view_internal.h says why). */
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "view/view_internal.h"
-
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
-}
 
 static void *run(void *arg)
 {
     view_ahead *a = arg;
-    double t0 = now_ms();
     a->status = trace_run(&a->desc, &a->result, &a->diag);
-    a->ms = now_ms() - t0;
     return NULL;
 }
 
@@ -68,8 +58,8 @@ bool view_ahead_take(view_ahead *a, view_world *w, cx_diag *d)
     a->result = w->trace;
     w->trace = done;
     w->trace_ok = a->status == CX_OK;
-    w->trace_ms = a->ms;
-    if (w->scene.light_count > 0 && a->scene.light_count > 0)
+    w->trace_ms = w->trace.stats.trace_ms;
+    if (a->scene.light_count > 0) /* the world's count: it has not changed meanwhile */
         w->scene.lights[0].direction = a->lights[0].direction;
     if (!w->trace_ok)
         *d = a->diag;

@@ -129,7 +129,6 @@ typedef struct view_ahead {
     trace_result result;  /* exchanged with the world's when taken */
     cx_status status;
     cx_diag diag;
-    double ms;
 } view_ahead;
 
 /* Starts tracing w's scene with light 0 travelling along direction, with w's samples and
