@@ -189,6 +189,12 @@ void view_bench_report(const view_app *app)
     json_kv_int(&w, "depth", app->set.depth);
     json_kv_string(&w, "mode", view_mode_name(app->set.integrate));
     json_kv_bool(&w, "vsync", app->desc.vsync);
+    /* The frames where each phase's actions apply, first and last + 1. */
+    json_kv_int(&w, "orbit_first_frame", ORBIT_START);
+    json_kv_int(&w, "light_first_frame", LIGHT_START);
+    json_kv_int(&w, "idle_first_frame", IDLE_START);
+    json_kv_int(&w, "redraw_first_frame", REDRAW_START);
+    json_kv_int(&w, "end_frame", BENCH_END);
     size_t frame = offsetof(view_timing, frame_ms), cpu = offsetof(view_timing, cpu_ms);
     json_kv_number(&w, "orbit_median_ms", median_ms(app, ORBIT_START, LIGHT_START, frame));
     json_kv_number(&w, "orbit_view_gpu_median_ms",

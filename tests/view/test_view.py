@@ -171,15 +171,21 @@ check(not any(fr[k]["retraced"] or fr[k]["reintegrated"] for k in (1, 3, 4, 5, 6
       "frames without a light move re-traced or re-integrated")
 
 # ---- the interactive path (the benchmark's): a moving light is traced a frame ahead -------
-# Its frames (src/view/view_report.c): orbit 5..64, light 65..94 (a step each), then idle.
-# Each light frame starts the trace of its direction on a worker thread and shows the one
-# before; the first shows nothing new, and the first idle frame shows the last direction.
-run([brilliant, "--size", "320x240", "--bench", "--timings", "bench.json"])
+# The benchmark moves the light a step per frame from light_first_frame to idle_first_frame
+# (its summary says which). Each light frame starts the trace of its direction on a worker
+# thread and shows the one before; the first shows nothing new, and the first idle frame
+# shows the last direction.
+p = run([brilliant, "--size", "320x240", "--bench", "--timings", "bench.json"])
+summary = json.loads([line for line in p.stdout.splitlines() if line.startswith("{")][-1])
+light, idle = summary["light_first_frame"], summary["idle_first_frame"]
 _, fr = timings("bench.json")
-check(not fr[65]["retraced"] and not fr[65]["drawn"], f"the first light frame waits: {fr[65]}")
-check(all(fr[k]["retraced"] and fr[k]["reintegrated"] and fr[k]["drawn"] for k in range(66, 96)),
+check(idle - light >= 10, f"the benchmark moves the light for {idle - light} frames")
+check(not fr[light]["retraced"] and not fr[light]["drawn"],
+      f"the first light frame waits: {fr[light]}")
+check(all(fr[k]["retraced"] and fr[k]["reintegrated"] and fr[k]["drawn"]
+          for k in range(light + 1, idle + 1)),
       "every later light frame, and the first idle one, shows the direction traced before it")
-check(not any(fr[k]["retraced"] for k in range(96, 110)), "an idle frame re-traced")
+check(not any(fr[k]["retraced"] for k in range(idle + 1, idle + 15)), "an idle frame re-traced")
 
 # ---- camera-only motion: drawn, never re-traced or re-integrated; light: once ------------
 s = script("camera.txt", "1 orbit 20 5\n2 pan 0.05 0.02\n3 zoom 2\n4 key UP\n5 light 5 0\n"
