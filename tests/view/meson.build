@@ -16,5 +16,6 @@ if glfw_dep.found()
     executable('test_view_ahead', 'test_view_ahead.c',
       include_directories : test_inc,
       dependencies : [view_dep, trace_dep, scene_dep, common_dep, vulkan_dep]),
-    args : [models_dir], suite : 'unit', timeout : 120)
+    args : [models_dir, test_data_dir / 'hostile' / 'not_json.gltf'], suite : 'unit',
+    timeout : 120)
 endif

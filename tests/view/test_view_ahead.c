@@ -1,8 +1,8 @@
 /* The viewer's trace of a moving light on a worker thread (src/view/view_ahead.c), without a
  * window: it gives the beams that the viewer's own trace gives for the same light; the
  * world's current result, which the frame renders meanwhile, stays as it was until the
- * result is taken; taking it moves the world's light 0; and its storage is exchanged with
- * the world's, not lost, over repeated runs. */
+ * result is taken; taking it moves the world's light 0; its storage is exchanged with the
+ * world's, not lost, over repeated runs; and a file dropped meanwhile waits for it. */
 #include <string.h>
 
 #include "check.h"
@@ -66,7 +66,7 @@ static bool traced_world(const char *path, const view_settings *s, view_world *w
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        fprintf(stderr, "usage: test_view_ahead MODELS_DIR\n");
+        fprintf(stderr, "usage: test_view_ahead MODELS_DIR [BAD_GLTF]\n");
         return 2;
     }
     char path[1024];
@@ -115,5 +115,27 @@ int main(int argc, char **argv)
 
     view_world_free(&ref);
     view_world_free(&w);
+
+    /* A file dropped while a trace runs ahead: the trace ends before the world changes. */
+    static view_app app;
+    char prism[1024];
+    snprintf(prism, sizeof prism, "%s/prism.gltf", argv[1]);
+    CHECK(traced_world(path, &first, &app.world));
+    app.set = first;
+    d = (cx_diag){0};
+    CHECK(view_ahead_start(&app.ahead, &app.world, &last,
+                           view_world_light_direction(&app.world, &last), 2, &d) == CX_OK);
+    view_drop(&app, prism);
+    CHECK(!app.ahead.running && app.need_trace && app.need_mesh);
+    CHECK(strstr(app.world.scene.path, "prism.gltf") != NULL);
+    /* ... and a bad one keeps the scene, with the trace taken all the same. */
+    CHECK(view_world_trace(&app.world, &app.set, 1, &d) == CX_OK);
+    CHECK(view_ahead_start(&app.ahead, &app.world, &last,
+                           view_world_light_direction(&app.world, &last), 2, &d) == CX_OK);
+    view_drop(&app, argc > 2 ? argv[2] : "missing.gltf");
+    CHECK(!app.ahead.running && app.message_error);
+    CHECK(strstr(app.world.scene.path, "prism.gltf") != NULL && app.world.trace_ok);
+    view_ahead_free(&app.ahead);
+    view_world_free(&app.world);
     return check_finish();
 }
