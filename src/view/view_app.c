@@ -199,17 +199,24 @@ static bool light_only(const view_app *app)
            a->polarization_off == b->polarization_off && a->gem_angle == b->gem_angle;
 }
 
-/* The trace that ran ahead, if any, becomes the world's: its caustic is this frame's. */
-static void take_ahead(view_app *app, view_timing *t)
+bool view_take_ahead(view_app *app)
 {
     cx_diag d = {0};
     if (!view_ahead_take(&app->ahead, &app->world, &d))
-        return;
+        return false;
     if (!app->world.trace_ok)
         trace_failed(app, &d);
+    app->need_plane = true;
+    return true;
+}
+
+/* The trace that ran ahead, if any, becomes the world's: its caustic is this frame's. */
+static void take_ahead(view_app *app, view_timing *t)
+{
+    if (!view_take_ahead(app))
+        return;
     t->retraced = true;
     t->trace_ms = app->world.trace_ms;
-    app->need_plane = true;
 }
 
 static bool start_ahead(view_app *app)

@@ -87,9 +87,7 @@ void view_drop(view_app *app, const char *path)
     if (!is_gltf(path)) {
         diag_fail(&d, CX_INPUT, "%s: not a .gltf or .glb file", path);
     } else {
-        cx_diag ahead = {0}; /* the trace running ahead reads the world: it ends first */
-        if (view_ahead_take(&app->ahead, &app->world, &ahead))
-            app->need_plane = true;
+        view_take_ahead(app); /* the trace running ahead reads the world: it ends first */
         view_world_load(&app->world, &app->desc, path, &d);
     }
     if (d.status != CX_OK) {

@@ -287,6 +287,9 @@ void view_input_install(view_app *app);
 void view_apply(view_app *app, const view_action *a);
 void view_key(view_app *app, int key, int mods);
 void view_drop(view_app *app, const char *path);
+/* The trace running ahead, if any, becomes the world's (a failure is reported like any
+ * trace's); false when none was running (view_app.c). */
+bool view_take_ahead(view_app *app);
 /* Settings and camera for a newly loaded scene. */
 void view_reset(view_app *app);
 

@@ -4,6 +4,7 @@
  * result is taken; taking it moves the world's light 0; its storage is exchanged with the
  * world's, not lost, over repeated runs; and a file dropped meanwhile waits for it. */
 #include <string.h>
+#include <unistd.h>
 
 #include "check.h"
 #include "view/view_internal.h"
@@ -135,6 +136,23 @@ int main(int argc, char **argv)
     view_drop(&app, argc > 2 ? argv[2] : "missing.gltf");
     CHECK(!app.ahead.running && app.message_error);
     CHECK(strstr(app.world.scene.path, "prism.gltf") != NULL && app.world.trace_ok);
+    /* A trace ahead that fails is reported when a drop takes it, as a frame would report it. */
+    view_settings bad = last;
+    bad.depth = -1;
+    CHECK(view_ahead_start(&app.ahead, &app.world, &bad,
+                           view_world_light_direction(&app.world, &bad), 2, &d) == CX_OK);
+    FILE *err = tmpfile();
+    int saved = dup(fileno(stderr));
+    CHECK(err && saved >= 0 && dup2(fileno(err), fileno(stderr)) >= 0);
+    view_drop(&app, argc > 2 ? argv[2] : "missing.gltf");
+    fflush(stderr);
+    dup2(saved, fileno(stderr));
+    char said[4096] = {0};
+    rewind(err);
+    said[fread(said, 1, sizeof said - 1, err)] = 0;
+    fclose(err);
+    CHECK(!app.ahead.running && !app.world.trace_ok && app.message_error);
+    CHECK(strstr(said, "depth -1") != NULL);
     view_ahead_free(&app.ahead);
     view_world_free(&app.world);
     return check_finish();
