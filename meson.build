@@ -14,10 +14,13 @@ project('caustics', ['c', 'cpp'],
   ])
 
 cc = meson.get_compiler('c')
+# -fno-math-errno: nothing reads errno after sqrt and its kin, so they compile to the bare
+# instruction instead of one with a branch to the library for negative arguments.
 add_project_arguments(cc.get_supported_arguments([
     '-D_DEFAULT_SOURCE',
     '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes',
     '-Wno-unused-parameter',
+    '-fno-math-errno',
   ]), language : 'c')
 
 # Fuzzing builds instrument all the code for coverage; the targets add the libFuzzer main.
