@@ -15,7 +15,8 @@
 typedef struct inner_beam {
     int face, hits;
     int vfirst, vcount;
-    vec3 dir, s_axis;
+    vec3 dir;
+    vec3 s_axis; /* perpendicular to dir, of any length (fresnel_split) */
     double flux;
     optics_stokes pol; /* normalised, S0 = 1, in the frame (s_axis, dir × s_axis, dir) */
 } inner_beam;
@@ -91,10 +92,10 @@ static split fresnel_split(const trace_tracer *tr, double flux, optics_stokes po
         out.pol_r = out.pol_t = optics_stokes_unpolarized(1.0);
         return out;
     }
+    /* The s axes are not normalised: the turn depends only on the angle between them, and
+     * every s axis is perpendicular to the direction it goes with. */
     vec3 s_new = vec3_cross(normal, d);
-    double len = vec3_length(s_new);
-    if (len > 1e-9) {
-        s_new = vec3_scale(s_new, 1.0 / len);
+    if (vec3_dot(s_new, s_new) > 1e-18) {
         pol =
             trace_stokes_turn(pol, vec3_dot(s_new, s_axis), vec3_dot(s_new, vec3_cross(d, s_axis)));
         out.s_axis = s_new;
@@ -230,16 +231,14 @@ static bool lift_piece(trace_tracer *tr, const trace_piece *pc, vec3 e1, vec3 e2
     if (!trace_grow((void **)&s->vtx, &s->vtx_capacity, (long)s->vtx_count + pc->count,
                     sizeof *s->vtx))
         return trace_out_of_memory(tr);
-    vec3 ng = tr->poly->face_planes[pc->face].normal;
-    double dg = s->plane_d[pc->face], inv_nd = 1.0 / vec3_dot(ng, d);
+    /* x e1 + y e2 + (a0 + a1 x + a2 y) d, the distance to the plane being affine. */
+    vec3 o = vec3_scale(d, pc->lift[0]);
+    vec3 u = vec3_madd(e1, d, pc->lift[1]), v = vec3_madd(e2, d, pc->lift[2]);
     *first = s->vtx_count;
     const trace_pt2 *w = s->pts + pc->first;
     trace_vtx *out = s->vtx + s->vtx_count;
-    for (int i = 0; i < pc->count; i++) {
-        vec3 q = vec3_add(vec3_scale(e1, w[i].x), vec3_scale(e2, w[i].y));
-        out[i] =
-            (trace_vtx){vec3_madd(q, d, (dg - vec3_dot(ng, q)) * inv_nd), w[i].path, w[i].label};
-    }
+    for (int i = 0; i < pc->count; i++)
+        out[i] = (trace_vtx){vec3_madd(vec3_madd(o, u, w[i].x), v, w[i].y), w[i].path, w[i].label};
     s->vtx_count += pc->count;
     return true;
 }
@@ -422,19 +421,48 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
     return n < 3 ? 0 : n;
 }
 
+/* The geometry shared by the pieces of one beam. */
+typedef struct level {
+    const inner_beam *b;
+    vec3 e1, e2;
+    int p_first, m; /* the beam's cross-section in pts */
+    double lo[2], hi[2], area;
+    double whole;    /* ∫ attenuation over the beam's cross-section */
+    double covered;  /* Σ of the pieces' pre integrals */
+    double start[3]; /* distance along d to the start face's plane: start[0] + x [1] + y [2] */
+} level;
+
+/* The level of beam b, cut in the cross-section basis (e1, e2); its polygon is at pts[p_first]. */
+static level make_level(const trace_tracer *tr, const inner_beam *b, vec3 e1, vec3 e2,
+                        int p_first, double area, double whole)
+{
+    vec3 nf = tr->poly->face_planes[b->face].normal;
+    double inv_nfd = 1.0 / vec3_dot(nf, b->dir);
+    return (level){.b = b,
+                   .e1 = e1,
+                   .e2 = e2,
+                   .p_first = p_first,
+                   .m = b->vcount,
+                   .area = area,
+                   .whole = whole,
+                   .start = {tr->s->plane_d[b->face] * inv_nfd, vec3_dot(nf, e1) * inv_nfd,
+                             vec3_dot(nf, e2) * inv_nfd}};
+}
+
 /* Distance along d from face f's plane to face g's plane at each piece vertex, added to
  * the path lengths; then the attenuation integrals before and after the segment. */
-static void piece_integrals(trace_tracer *tr, const inner_beam *b, trace_piece *pc, vec3 e1,
-                            vec3 e2, double area)
+static void piece_integrals(trace_tracer *tr, const level *lv, trace_piece *pc, double area)
 {
     trace_scratch *s = tr->s;
-    vec3 nf = tr->poly->face_planes[b->face].normal, ng = tr->poly->face_planes[pc->face].normal;
-    double df = s->plane_d[b->face], dg = s->plane_d[pc->face];
-    double inv_nfd = 1.0 / vec3_dot(nf, b->dir), inv_ngd = 1.0 / vec3_dot(ng, b->dir);
+    vec3 ng = tr->poly->face_planes[pc->face].normal;
+    double inv_ngd = 1.0 / vec3_dot(ng, lv->b->dir);
+    pc->lift[0] = s->plane_d[pc->face] * inv_ngd;
+    pc->lift[1] = -vec3_dot(ng, lv->e1) * inv_ngd;
+    pc->lift[2] = -vec3_dot(ng, lv->e2) * inv_ngd;
     /* The distance is affine across the cross-section: t0 + x tx + y ty. */
-    double t0 = dg * inv_ngd - df * inv_nfd;
-    double tx = vec3_dot(nf, e1) * inv_nfd - vec3_dot(ng, e1) * inv_ngd;
-    double ty = vec3_dot(nf, e2) * inv_nfd - vec3_dot(ng, e2) * inv_ngd;
+    double t0 = pc->lift[0] - lv->start[0];
+    double tx = lv->start[1] + pc->lift[1];
+    double ty = lv->start[2] + pc->lift[2];
     trace_pt2 *p = s->pts + pc->first;
     /* Without absorption both integrals are the area: one fan sum less, and post == pre
      * exactly, so no flux is booked as absorbed. */
@@ -469,16 +497,6 @@ static bool reserve_level(trace_tracer *tr, int m)
     return true;
 }
 
-/* The geometry shared by the pieces of one beam. */
-typedef struct level {
-    const inner_beam *b;
-    vec3 e1, e2;
-    int p_first, m; /* the beam's cross-section in pts */
-    double lo[2], hi[2], area;
-    double whole;   /* ∫ attenuation over the beam's cross-section */
-    double covered; /* Σ of the pieces' pre integrals */
-} level;
-
 /* Face g can receive part of the beam: it faces along d and its bounding circle meets the
  * beam's bounding box. */
 static bool front_candidate(const trace_tracer *tr, const level *lv, int g)
@@ -506,7 +524,7 @@ static int add_piece(trace_tracer *tr, level *lv, int g)
     *pc = (trace_piece){
         .face = g, .first = s->pt_count, .count = n, .sliver = area <= 1e-15 * lv->area};
     s->pt_count += n;
-    piece_integrals(tr, lv->b, pc, lv->e1, lv->e2, area);
+    piece_integrals(tr, lv, pc, area);
     lv->covered += pc->pre;
     return n;
 }
@@ -698,13 +716,7 @@ static void propagate(trace_tracer *tr, const inner_beam *b)
     double whole = tr->kappa > 0.0
                        ? trace_polygon_transmitted(s->pts + pt_base, b->vcount, tr->kappa, NULL)
                        : area;
-    level lv = {.b = b,
-                .e1 = e1,
-                .e2 = e2,
-                .p_first = pt_base,
-                .m = b->vcount,
-                .area = area,
-                .whole = whole};
+    level lv = make_level(tr, b, e1, e2, pt_base, area, whole);
     int count = cut_pieces(tr, &lv);
     /* Shares of the parent's flux: exact coverage gives covered == whole; rounding (or a
      * coverage gap) is resolved towards handing on no more than the parent had. */
