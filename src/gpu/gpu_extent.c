@@ -11,6 +11,7 @@
 #include <stdlib.h>
 
 #include "gpu/gpu_internal.h"
+#include "gpu/quantile.h"
 
 #define EXTENT_MARGIN 0.05
 
@@ -61,28 +62,6 @@ static bool walk_next(const gpu_frame_desc *desc, const gpu_plan *plan, run_walk
     return false;
 }
 
-typedef struct weighted {
-    double value, flux;
-} weighted;
-
-static int compare_value(const void *a, const void *b)
-{
-    double x = ((const weighted *)a)->value, y = ((const weighted *)b)->value;
-    return (x > y) - (x < y);
-}
-
-/* The flux-weighted quantile q of e[0..n), sorted by value. */
-static double weighted_quantile(const weighted *e, long n, double total, double q)
-{
-    double acc = 0.0;
-    for (long k = 0; k < n; k++) {
-        acc += e[k].flux;
-        if (acc >= q * total)
-            return e[k].value;
-    }
-    return n > 0 ? e[n - 1].value : 0.0;
-}
-
 static void polygon_centroid(double (*p)[2], int n, double c[2])
 {
     c[0] = c[1] = 0.0;
@@ -92,79 +71,116 @@ static void polygon_centroid(double (*p)[2], int n, double c[2])
     }
 }
 
+/* A run's bounds (every sample and both black ends) and its samples' centres in the fit. */
+typedef struct run_box {
+    double lo[2], hi[2];
+    long first, count; /* into fit.centre */
+} run_box;
+
+/* What one walk over the runs collects for the fit: each lit sample's centre, by axis for
+ * the quantiles and in run order for the core test, and each run's bounds. */
+typedef struct fit {
+    gpu_weighted *axis[2];
+    double (*centre)[2];
+    long n;
+    double total;
+    run_box *runs;
+    long run_count, run_capacity;
+} fit;
+
+static void bounds_of(double (*p)[2], long n, double lo[2], double hi[2])
+{
+    lo[0] = hi[0] = p[0][0], lo[1] = hi[1] = p[0][1];
+    for (long k = 1; k < n; k++)
+        for (int c = 0; c < 2; c++)
+            lo[c] = fmin(lo[c], p[k][c]), hi[c] = fmax(hi[c], p[k][c]);
+}
+
+/* Adds the run in w to f; false when out of memory. */
+static bool fit_add_run(fit *f, const gpu_frame_desc *desc, const gpu_plan *plan,
+                        const run_walk *w)
+{
+    if (f->run_count == f->run_capacity) {
+        long cap = f->run_capacity ? 2 * f->run_capacity : 256;
+        run_box *more = realloc(f->runs, sizeof *more * (size_t)cap);
+        if (!more)
+            return false;
+        f->runs = more, f->run_capacity = cap;
+    }
+    const trace_batch *b = &desc->trace->batches[w->batch];
+    int v = b->vertex_count;
+    run_box *rb = &f->runs[f->run_count++];
+    if (w->count > 1)
+        bounds_of(w->uv, (long)(w->count + 2) * v, rb->lo, rb->hi);
+    else
+        bounds_of(&w->uv[v], v, rb->lo, rb->hi);
+    rb->first = f->n;
+    for (int s = 0; s < w->count && f->n < plan->beam_count; s++) {
+        double flux = desc->trace->beams[b->beam_first + w->first + s].flux, *c = f->centre[f->n];
+        if (!(flux > 0.0))
+            continue;
+        polygon_centroid(&w->uv[(s + 1) * v], v, c);
+        f->axis[0][f->n] = (gpu_weighted){c[0], flux};
+        f->axis[1][f->n++] = (gpu_weighted){c[1], flux};
+        f->total += flux;
+    }
+    rb->count = f->n - rb->first;
+    return true;
+}
+
+static void fit_free(fit *f)
+{
+    free(f->axis[0]);
+    free(f->axis[1]);
+    free(f->centre);
+    free(f->runs);
+}
+
 /* The box holding the central GPU_EXTENT_FLUX_SHARE of the plane flux along each axis, by the
- * polygons' centres: where the caustic is, whatever a few grazing beams do far away. */
-static cx_status core_box(const gpu_frame_desc *desc, const gpu_plan *plan, double box[4],
-                          cx_diag *d)
+ * polygons' centres: where the caustic is, whatever a few grazing beams do far away. Then the
+ * plan's bounds grow to hold every run with a sample centred in that box, whole (every sample
+ * and both black ends), so a spectrum that starts in the core is shown to its dim ends. */
+static cx_status fit_core(const gpu_frame_desc *desc, gpu_plan *plan, cx_diag *d)
 {
-    weighted *e[2] = {malloc(sizeof(weighted) * (size_t)(plan->beam_count + 1)),
-                      malloc(sizeof(weighted) * (size_t)(plan->beam_count + 1))};
+    size_t cap = (size_t)plan->beam_count + 1;
+    fit f = {.axis = {malloc(sizeof(gpu_weighted) * cap), malloc(sizeof(gpu_weighted) * cap)},
+             .centre = malloc(sizeof f.centre[0] * cap)};
     run_walk w = {0};
-    long n = 0;
-    double total = 0.0;
-    while (e[0] && e[1] && walk_next(desc, plan, &w)) {
-        const trace_batch *b = &desc->trace->batches[w.batch];
-        for (int s = 0; s < w.count && n < plan->beam_count; s++) {
-            double flux = desc->trace->beams[b->beam_first + w.first + s].flux, c[2];
-            if (!(flux > 0.0))
-                continue;
-            polygon_centroid(&w.uv[(s + 1) * b->vertex_count], b->vertex_count, c);
-            e[0][n] = (weighted){c[0], flux};
-            e[1][n++] = (weighted){c[1], flux};
-            total += flux;
-        }
-    }
-    cx_status st = e[0] && e[1] ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
-    double q = 0.5 * (1.0 - GPU_EXTENT_FLUX_SHARE);
-    for (int a = 0; a < 2 && st == CX_OK; a++) {
-        qsort(e[a], (size_t)n, sizeof e[a][0], compare_value);
-        box[a] = weighted_quantile(e[a], n, total, q);
-        box[a + 2] = weighted_quantile(e[a], n, total, 1.0 - q);
-    }
-    free(e[0]);
-    free(e[1]);
+    bool ok = f.axis[0] && f.axis[1] && f.centre;
+    while (ok && walk_next(desc, plan, &w))
+        ok = fit_add_run(&f, desc, plan, &w);
     free(w.uv);
-    return n > 0 ? st : CX_INPUT; /* CX_INPUT here only means: nothing reaches the plane */
-}
-
-static void grow_polygon(gpu_plan *plan, double (*p)[2], int n)
-{
-    for (int i = 0; i < n; i++)
-        gpu_plan_grow_bounds(plan, p[i]);
-}
-
-/* Bounds of the runs with a sample centred in the core box, whole (every sample and both black
- * ends), so a spectrum that starts in the core is shown to its dim ends. */
-static void grow_core_runs(const gpu_frame_desc *desc, gpu_plan *plan, const double box[4])
-{
-    run_walk w = {0};
-    while (walk_next(desc, plan, &w)) {
-        const trace_batch *b = &desc->trace->batches[w.batch];
-        int v = b->vertex_count;
+    if (!ok) {
+        fit_free(&f);
+        return diag_fail(d, CX_RUNTIME, "out of memory");
+    }
+    double q = 0.5 * (1.0 - GPU_EXTENT_FLUX_SHARE), box[4];
+    for (int a = 0; a < 2; a++) {
+        box[a] = gpu_weighted_quantile(f.axis[a], f.n, f.total, q);
+        box[a + 2] = gpu_weighted_quantile(f.axis[a], f.n, f.total, 1.0 - q);
+    }
+    for (long r = 0; r < f.run_count && f.n > 0; r++) {
+        const run_box *rb = &f.runs[r];
         bool core = false;
-        for (int s = 0; s < w.count && !core; s++) {
-            double c[2];
-            polygon_centroid(&w.uv[(s + 1) * v], v, c);
-            core = desc->trace->beams[b->beam_first + w.first + s].flux > 0.0 && c[0] >= box[0] &&
-                   c[0] <= box[2] && c[1] >= box[1] && c[1] <= box[3];
+        for (long k = rb->first; k < rb->first + rb->count && !core; k++) {
+            const double *c = f.centre[k];
+            core = c[0] >= box[0] && c[0] <= box[2] && c[1] >= box[1] && c[1] <= box[3];
         }
-        if (core && w.count > 1)
-            grow_polygon(plan, w.uv, (w.count + 2) * v);
-        else if (core)
-            grow_polygon(plan, &w.uv[v], v);
+        if (core) {
+            gpu_plan_grow_bounds(plan, rb->lo);
+            gpu_plan_grow_bounds(plan, rb->hi);
+        }
     }
-    free(w.uv);
+    long n = f.n;
+    fit_free(&f);
+    return n > 0 ? CX_OK : CX_INPUT; /* CX_INPUT here only means: nothing reaches the plane */
 }
 
 cx_status gpu_plan_fit_extent(const gpu_frame_desc *desc, gpu_plan *plan, int width, int height,
                               double extent[4], cx_diag *d)
 {
-    double box[4];
-    cx_status st = core_box(desc, plan, box, d);
-    if (st == CX_RUNTIME)
-        return st;
-    if (st == CX_OK)
-        grow_core_runs(desc, plan, box);
+    if (fit_core(desc, plan, d) == CX_RUNTIME)
+        return CX_RUNTIME;
     double lo[2] = {plan->anchor_uv[0] - 1, plan->anchor_uv[1] - 1};
     double hi[2] = {plan->anchor_uv[0] + 1, plan->anchor_uv[1] + 1};
     if (plan->has_bounds) {

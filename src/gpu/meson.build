@@ -6,6 +6,7 @@ gpu_sources = files(
   'vk_swapchain.c',
   'gpu_plan.c',
   'gpu_extent.c',
+  'quantile.c',
   'gpu_pipelines.c',
   'gpu_render.c',
   'sweep.c',

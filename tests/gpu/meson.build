@@ -14,6 +14,14 @@ test('render_synthetic',
     dependencies : [gpu_dep, optics_dep, m_dep]),
   env : gpu_test_env, suite : 'gpu', timeout : 120)
 
+# The extent fit's weighted quantile by selection (CPU only: quantile.c compiled in directly).
+test('extent_quantile',
+  executable('test_quantile',
+    ['test_quantile.c', meson.project_source_root() / 'src/gpu/quantile.c'],
+    include_directories : [test_inc, src_inc],
+    dependencies : [m_dep]),
+  suite : 'unit')
+
 # The image writers (CPU only).
 test('image_io',
   executable('test_image', 'test_image.c',
