@@ -429,7 +429,7 @@ typedef struct level {
     double lo[2], hi[2], area;
     double whole;    /* ∫ attenuation over the beam's cross-section */
     double covered;  /* Σ of the pieces' pre integrals */
-    double start[3]; /* distance along d to the start face's plane: start[0] + x [1] + y [2] */
+    double start[3]; /* distance along d to the start face's plane: [0] − x [1] − y [2] */
 } level;
 
 /* The level of beam b, cut in the cross-section basis (e1, e2); its polygon is at pts[p_first]. */
