@@ -2,6 +2,7 @@
  * sum over the values sorted. Integer weights make every sum exact, so the two must agree to
  * the bit on random sets with many ties, sorted and reversed input, and every q; weights that
  * add up to less than the total give the largest value. */
+#include <stdint.h>
 #include <stdlib.h>
 
 #include "check.h"
@@ -32,10 +33,10 @@ static double reference(const gpu_weighted *e, long n, double total, double q)
     return v;
 }
 
-static unsigned long rng = 12345;
-static unsigned long next(void)
+static uint64_t rng = 12345;
+static uint64_t next(void)
 {
-    rng = rng * 6364136223846793005ul + 1442695040888963407ul;
+    rng = rng * 6364136223846793005u + 1442695040888963407u;
     return rng >> 33;
 }
 
@@ -61,7 +62,7 @@ int main(void)
         int distinct = 1 + (int)(next() % (round % 3 == 0 ? 5 : 1000)); /* many ties or few */
         double total = 0.0;
         for (long k = 0; k < n; k++) {
-            e[k] = (gpu_weighted){(double)(next() % (unsigned long)distinct) - 0.5 * distinct,
+            e[k] = (gpu_weighted){(double)(next() % (uint64_t)distinct) - 0.5 * distinct,
                                   (double)(next() % 7)}; /* zero weights too */
             total += e[k].weight;
         }
