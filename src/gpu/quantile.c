@@ -1,8 +1,6 @@
 /* Weighted quantile by selection (quantile.h). */
 #include "gpu/quantile.h"
 
-#include <math.h>
-
 static double median3(double a, double b, double c)
 {
     return a < b ? (b < c ? b : a < c ? c : a) : (a < c ? a : b < c ? c : b);
@@ -10,22 +8,19 @@ static double median3(double a, double b, double c)
 
 double gpu_weighted_quantile(gpu_weighted *e, long n, double total, double q)
 {
-    double target = q * total, below = 0.0, ceiling = 0.0;
-    for (long k = 0; k < n; k++)
-        ceiling = k == 0 || e[k].value > ceiling ? e[k].value : ceiling;
-    /* The answer is in e[lo..hi), whose largest value is `ceiling`; e[0..lo) are smaller and
-     * hold `below` of the weight. */
+    double target = q * total, below = 0.0;
+    /* The answer is in e[lo..hi), which is never empty (each step keeps a part with at least
+     * one element); e[0..lo) are smaller and hold `below` of the weight. */
     long lo = 0, hi = n;
     while (hi - lo > 1) {
         double pivot = median3(e[lo].value, e[lo + (hi - lo) / 2].value, e[hi - 1].value);
         /* Three-way partition: [lo, lt) < pivot, [lt, gt) == pivot, [gt, hi) > pivot. */
         long lt = lo, i = lo, gt = hi;
-        double less = 0.0, equal = 0.0, less_top = -INFINITY;
+        double less = 0.0, equal = 0.0;
         while (i < gt) {
             gpu_weighted x = e[i];
             if (x.value < pivot) {
                 e[i++] = e[lt], e[lt++] = x, less += x.weight;
-                less_top = x.value > less_top ? x.value : less_top;
             } else if (x.value > pivot) {
                 e[i] = e[--gt], e[gt] = x;
             } else {
@@ -33,13 +28,13 @@ double gpu_weighted_quantile(gpu_weighted *e, long n, double total, double q)
             }
         }
         if (lt > lo && below + less >= target) {
-            hi = lt, ceiling = less_top;
+            hi = lt;
         } else if (below + less + equal >= target || gt == hi) {
-            return pivot;
+            return pivot; /* nothing above it: the largest value, where the sums fall short */
         } else {
             below += less + equal;
             lo = gt;
         }
     }
-    return hi > lo ? e[lo].value : ceiling;
+    return n > 0 ? e[lo].value : 0.0;
 }
