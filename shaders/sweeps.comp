@@ -328,6 +328,43 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
     build_analytic(r, 2.0 * w * vec2(a.a, c.a), rec);
 }
 
+// Replaces a jittered record's convex, counter-clockwise hull of h points by the smallest
+// rectangle that holds it, which has a side along one of its edges (the twin of
+// sweep_hull_rectangle in sweep.c). Rasterisers shade each triangle's pixel blocks on their
+// own, so the hull's fan of h - 2 thin triangles shades a small hull's blocks many times over;
+// the rectangle's two shade them about twice, over at most twice the hull's area. Returns the
+// new point count (h where no edge has a length).
+uint enclose_hull(uint first, uint h)
+{
+    float best = 3.4e38;
+    vec2 o = hulls[first], bu = vec2(1.0, 0.0), blo = vec2(0.0), bhi = vec2(0.0);
+    for (uint i = 0u; i < h; i++) {
+        vec2 e = hulls[first + (i + 1u < h ? i + 1u : 0u)] - hulls[first + i];
+        float len = length(e);
+        if (!(len > 0.0)) continue;
+        vec2 u = e / len, lo = vec2(3.4e38), hi = vec2(-3.4e38);
+        for (uint k = 0u; k < h; k++) { // along u and along u turned by +90 degrees
+            vec2 d = hulls[first + k] - o, ab = vec2(dot(d, u), d.y * u.x - d.x * u.y);
+            lo = min(lo, ab);
+            hi = max(hi, ab);
+        }
+        float area = (hi.x - lo.x) * (hi.y - lo.y);
+        if (area < best) {
+            best = area;
+            bu = u;
+            blo = lo;
+            bhi = hi;
+        }
+    }
+    if (!(best < 3.4e38)) return h;
+    vec2 w = vec2(-bu.y, bu.x);
+    hulls[first + 0u] = o + bu * blo.x + w * blo.y;
+    hulls[first + 1u] = o + bu * bhi.x + w * blo.y;
+    hulls[first + 2u] = o + bu * bhi.x + w * bhi.y;
+    hulls[first + 3u] = o + bu * blo.x + w * bhi.y;
+    return 4u;
+}
+
 // Grows a jittered record's convex, counter-clockwise hull by pc.dilate pixels on every side,
 // in place: each vertex moves along the mitre of its two edges' outward normals (the mitre
 // polygon contains the grown hull; very sharp corners are capped at 8 times the distance, which
@@ -375,6 +412,10 @@ void main()
         build_sweep(r, b, j, rec);
     uint fan = draws[r].x;
     rec.hull_count = rec.kind != GPU_SWEEP_POLY ? fan : 0u;
+    if (jittered_record(rec) && rec.hull_count > 4u) {
+        rec.hull_count = enclose_hull(rec.hull_first, rec.hull_count);
+        draws[r].x = rec.hull_count;
+    }
     if (jittered_record(rec) && rec.hull_count >= 3u)
         dilate_hull(rec);
     sweeps[r] = rec;

@@ -490,3 +490,39 @@ int sweep_hull(const double (*pa)[2], const double (*pb)[2], int n, double (*out
     for (int i = 0; i < k; i++) out[i][0] = h[i][0], out[i][1] = h[i][1];
     return k;
 }
+
+int sweep_hull_rectangle(const double (*hull)[2], int h, double (*out)[2])
+{
+    double best = INFINITY, bu[2] = {1.0, 0.0}, blo[2] = {0.0, 0.0}, bhi[2] = {0.0, 0.0};
+    if (h < 2 || h > 2 * SWEEP_MAX_VERTICES) return 0;
+    for (int k = 0; k < h; k++)
+        if (!isfinite(hull[k][0]) || !isfinite(hull[k][1])) return 0;
+    const double *o = hull[0];
+    for (int i = 0; i < h; i++) {
+        const double *p = hull[i], *q = hull[i + 1 < h ? i + 1 : 0];
+        double ex = q[0] - p[0], ey = q[1] - p[1], len = sqrt(ex * ex + ey * ey);
+        if (!(len > 0.0)) continue;
+        double u[2] = {ex / len, ey / len};
+        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+        for (int k = 0; k < h; k++) { /* coordinates along u and along w = u turned by +90° */
+            double dx = hull[k][0] - o[0], dy = hull[k][1] - o[1];
+            double a = dx * u[0] + dy * u[1], b = dy * u[0] - dx * u[1];
+            lo[0] = a < lo[0] ? a : lo[0], hi[0] = a > hi[0] ? a : hi[0];
+            lo[1] = b < lo[1] ? b : lo[1], hi[1] = b > hi[1] ? b : hi[1];
+        }
+        double area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+        if (area < best) {
+            best = area;
+            bu[0] = u[0], bu[1] = u[1];
+            blo[0] = lo[0], blo[1] = lo[1], bhi[0] = hi[0], bhi[1] = hi[1];
+        }
+    }
+    if (!(best < INFINITY)) return 0;
+    const double corner[4][2] = {
+        {blo[0], blo[1]}, {bhi[0], blo[1]}, {bhi[0], bhi[1]}, {blo[0], bhi[1]}};
+    for (int c = 0; c < 4; c++) {
+        out[c][0] = o[0] + bu[0] * corner[c][0] - bu[1] * corner[c][1];
+        out[c][1] = o[1] + bu[1] * corner[c][0] + bu[0] * corner[c][1];
+    }
+    return 4;
+}

@@ -155,6 +155,14 @@ void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double
  * the graphics pass rasterises. */
 int sweep_hull(const double (*pa)[2], const double (*pb)[2], int n, double (*out)[2]);
 
+/* The smallest rectangle that holds a convex, counter-clockwise polygon of h points (a hull from
+ * sweep_hull), written CCW to out[0 .. 3]: one of its sides lies along an edge of the polygon
+ * (Freeman and Shapira, CACM 18(7), 1975), so each edge's direction is tried. Its area is at
+ * most twice the polygon's. Returns 4, or 0 when no edge has a length or a value is not finite
+ * (out is not written then). The fragment pass draws jittered sweeps over this rectangle, two
+ * triangles, instead of the hull's fan of h − 2 thin ones (sweeps.comp, enclose_hull). */
+int sweep_hull_rectangle(const double (*hull)[2], int h, double (*out)[2]);
+
 /* Crossing-number point-in-polygon test (any simple polygon, either orientation; boundary
  * points follow the half-open rule). 1 inside, 0 outside. For discrete (flat) mode: the
  * polygon deposits Φ / |sweep_polygon_area| at the points inside. */

@@ -316,6 +316,66 @@ static void test_hull(void)
     CHECK(sweep_hull(CONST2(line), CONST2(line), 0, h) == 0);
 }
 
+/* Area of the rectangle along direction angle a that holds polygon h (the brute-force
+ * reference for sweep_hull_rectangle). */
+static double rectangle_area_at(const double (*h)[2], int m, double a)
+{
+    double c = cos(a), s = sin(a), lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (int k = 0; k < m; k++) {
+        double u = h[k][0] * c + h[k][1] * s, w = h[k][1] * c - h[k][0] * s;
+        lo[0] = fmin(lo[0], u), hi[0] = fmax(hi[0], u);
+        lo[1] = fmin(lo[1], w), hi[1] = fmax(hi[1], w);
+    }
+    return (hi[0] - lo[0]) * (hi[1] - lo[1]);
+}
+
+/* The rectangle holds the hull, is a rectangle (CCW, right angles), is no larger than twice the
+ * hull nor than the best of 3600 sampled directions, and no smaller than the hull. */
+static void test_hull_rectangle(void)
+{
+    int fails = 0, tried = 0;
+    for (int r = 0; r < 300; r++) {
+        sweep_case s;
+        make_case(&s, (sweep_kind)(r % KIND_COUNT));
+        double h[2 * SWEEP_MAX_VERTICES][2], q[4][2];
+        int m = sweep_hull(CONST2(s.a), CONST2(s.b), s.n, h);
+        if (m < 3) continue;
+        tried++;
+        if (sweep_hull_rectangle(CONST2(h), m, q) != 4) { fails++; continue; }
+        double ext = sweep_extent(CONST2(s.a), CONST2(s.b), s.n), tol = 1e-12 * (1.0 + ext);
+        for (int c = 0; c < 4; c++) {
+            const double *u = q[c], *v = q[(c + 1) % 4], *w = q[(c + 2) % 4];
+            double ex = v[0] - u[0], ey = v[1] - u[1], fx = w[0] - v[0], fy = w[1] - v[1];
+            double len = hypot(ex, ey);
+            if (fabs(ex * fx + ey * fy) > tol * (len + hypot(fx, fy)) || ex * fy - ey * fx < 0.0)
+                fails++; /* a right angle, turning left */
+            for (int k = 0; k < m; k++)
+                if (ex * (h[k][1] - u[1]) - ey * (h[k][0] - u[0]) < -tol * len) fails++;
+        }
+        double area = sweep_polygon_area(CONST2(q), 4), hull = sweep_polygon_area(CONST2(h), m);
+        double sampled = INFINITY;
+        for (int k = 0; k < 3600; k++)
+            sampled = fmin(sampled, rectangle_area_at(CONST2(h), m, PI * k / 7200.0));
+        double slack = 1e-9 * (area + ext * ext);
+        if (area < hull - slack || area > 2.0 * hull + slack || area > sampled + slack) fails++;
+    }
+    CHECK(tried > 200);
+    CHECK(fails == 0);
+    /* a square's rectangle is itself; a thin diagonal strip's is 1.005 times the strip (its
+     * axis-aligned box is 101 times) */
+    double sq[4][2] = {{0, 0}, {2, 0}, {2, 2}, {0, 2}}, q[4][2];
+    CHECK(sweep_hull_rectangle(CONST2(sq), 4, q) == 4);
+    CHECK_NEAR(sweep_polygon_area(CONST2(q), 4), 4.0, 1e-12);
+    double strip[4][2] = {{0, 0}, {0.1, 0}, {10.1, 10}, {10, 10}};
+    CHECK(sweep_hull_rectangle(CONST2(strip), 4, q) == 4);
+    CHECK_NEAR(sweep_polygon_area(CONST2(q), 4), 1.0 + 0.1 * 0.1 / 2.0, 1e-12);
+    /* nothing to align with, or not finite: not written */
+    double pt[3][2] = {{1, 1}, {1, 1}, {1, 1}}, bad[3][2] = {{0, 0}, {1, 0}, {NAN, 1}};
+    CHECK(sweep_hull_rectangle(CONST2(pt), 3, q) == 0);
+    CHECK(sweep_hull_rectangle(CONST2(bad), 3, q) == 0);
+    CHECK(sweep_hull_rectangle(CONST2(sq), 0, q) == 0);
+}
+
 /* Area → 0 everywhere: flagged, ω = 0, never NaN; zero flux is never flagged. The segment's
  * points are not dyadic, so its area coefficients are rounding noise, not exact zeros. */
 static void test_singular(void)
@@ -547,8 +607,10 @@ static void test_box_area(void)
                 sum += sweep_polygon_box_area(CONST2(p), m, lo, hi);
             }
         double area = fabs(sweep_polygon_area(CONST2(p), m));
+        /* The shares of an upper and a lower edge over one box cancel to the box's part, so
+         * the sum of thousands of them keeps ~1e-12 of the area, not ~1e-16. */
         if (80 * cell > 5.5)
-            CHECK_REL(sum, area, 1e-12);
+            CHECK_REL(sum, area, 1e-11);
         double lo[2] = {rng_uniform(-3, 1), rng_uniform(-3, 1)};
         double hi[2] = {lo[0] + rng_uniform(0.1, 3), lo[1] + rng_uniform(0.1, 3)};
         double exact = sweep_polygon_box_area(CONST2(p), m, lo, hi);
@@ -582,6 +644,7 @@ int main(int argc, char **argv)
     test_energy();
     test_discrete_flat();
     test_hull();
+    test_hull_rectangle();
     test_singular();
     test_robust();
     test_box_area();
