@@ -1,8 +1,10 @@
 // The colour a draw record deposits at each sample point of the pixel (the shader runs per
 // sample; gl_SamplePosition is the pixel centre on a single-sample target), added into the
-// float target. Built twice: as is, for the records shaded per sample, and with
-// CAUSTIC_PER_PIXEL for those deposited by exact pixel coverage (the same value at every
-// sample, so shaded once per pixel):
+// float target. Built three times: as is, for the records shaded per sample; with
+// CAUSTIC_SAMPLE_LOOP for the same records on a target with the four standard sample
+// positions, shaded once per pixel with the four points together; and with CAUSTIC_PER_PIXEL
+// for those deposited by exact pixel coverage (the same value at every sample, so shaded once
+// per pixel):
 //   analytic sweep  c_a (ω_a i0 + f_a) + c_b (ω_b i1 + f_b),  (i0, i1) = sweep_coverage(x)
 //   flat polygon    c_a w_a (1 - t) + c_b w_b t                (t = 0 unless blending)
 #version 460
@@ -72,6 +74,49 @@ gpu_sweep record_from_inputs()
     return rec;
 }
 
+#ifdef CAUSTIC_SAMPLE_LOOP
+// The same records on a 4-sample target with the standard sample positions, shaded once per
+// pixel: the four sample points are evaluated together (sweep_coverage_edges4, which loads
+// each edge once for the four) and the mean over the covered samples is written to each of
+// them, so the resolve (the mean over all four) gives what shading each sample would.
+const vec2 standard_positions[4] =
+    vec2[4](vec2(0.375, 0.125), vec2(0.875, 0.375), vec2(0.125, 0.625), vec2(0.625, 0.875));
+
+void main()
+{
+    gpu_sweep rec = record_from_inputs();
+    vec3 rgb;
+    if (rec.kind == GPU_SWEEP_POLY) {
+        rgb = rec.colour_a.rgb * (rec.colour_a.w * (1.0 - v_t)) +
+              rec.colour_b.rgb * (rec.colour_b.w * v_t);
+    } else {
+        vec2 w = vec2(rec.colour_a.w, rec.colour_b.w), it = vec2(0.0);
+        if (w != vec2(0.0)) {
+            g_edges = rec.hull_first;
+            bool jittered = jittered_record(rec);
+            vec2 pixel = floor(gl_FragCoord.xy);
+            vec4 xs, ys, covered;
+            uint mask = uint(gl_SampleMaskIn[0]);
+            for (int k = 0; k < 4; k++) {
+                vec2 offset = jittered ? sweep_jitter(uvec2(pixel), uint(k), 4u)
+                                       : standard_positions[k];
+                vec2 x = pixel_point(pixel + offset) - rec.origin;
+                xs[k] = x.x;
+                ys[k] = x.y;
+                covered[k] = (mask & (1u << uint(k))) != 0u ? 1.0 : 0.0;
+            }
+            vec4 i0, i1;
+            sweep_coverage_edges4(xs, ys, rec.vertex_count, 0.0, 0.0, i0, i1);
+            float count = dot(covered, vec4(1.0));
+            if (count > 0.0)
+                it = vec2(dot(i0, covered), dot(i1, covered)) / count;
+        }
+        rgb = rec.colour_a.rgb * (w.x * it.x + rec.spread.x) +
+              rec.colour_b.rgb * (w.y * it.y + rec.spread.y);
+    }
+    out_colour = vec4(rgb, 0.0);
+}
+#else
 void main()
 {
     gpu_sweep rec = record_from_inputs();
@@ -94,4 +139,5 @@ void main()
     }
     out_colour = vec4(rgb, 0.0);
 }
+#endif
 #endif

@@ -269,6 +269,112 @@ vec2 sweep_coverage_edges(vec2 x, uint n, float tol, float reach)
            sweep_span_moments(lo_n, hi_n, hole_n, holes_n);
 }
 
+// Component-wise logic on bvec4 (GLSL has && and || for bool only).
+bvec4 sweep_and4(bvec4 a, bvec4 b)
+{
+    return bvec4(a.x && b.x, a.y && b.y, a.z && b.z, a.w && b.w);
+}
+bvec4 sweep_or4(bvec4 a, bvec4 b)
+{
+    return bvec4(a.x || b.x, a.y || b.y, a.z || b.z, a.w || b.w);
+}
+
+// sweep_allow for four points at once (a, b, c: which of the pieces [0, r1], [r1, r2], [r2, 1]
+// each point's edge allows).
+void sweep_allow4(bvec4 a, bvec4 b, bvec4 c, vec4 r1, vec4 r2, inout vec4 lo, inout vec4 hi,
+                  inout vec4 hole_lo, inout vec4 hole_hi, inout vec4 holes)
+{
+    bvec4 hole = sweep_and4(sweep_and4(a, not(b)), c);
+    vec4 l = mix(mix(mix(vec4(1.0), r2, c), r1, b), vec4(0.0), a);
+    vec4 h = mix(mix(mix(vec4(0.0), r1, a), r2, b), vec4(1.0), c);
+    hole_lo = mix(hole_lo, r1, hole);
+    hole_hi = mix(hole_hi, r2, hole);
+    holes += mix(vec4(0.0), vec4(1.0), hole);
+    lo = mix(max(lo, l), lo, hole);
+    hi = mix(min(hi, h), hi, hole);
+}
+
+// sweep_interval_moments for four intervals: (∫ (1 − t), ∫ t) over [u, v], zeros when empty.
+void sweep_interval_moments4(vec4 u, vec4 v, out vec4 i0, out vec4 i1)
+{
+    bvec4 empty = not(greaterThan(v, u));
+    vec4 len = v - u, m1 = len * 0.5 * (u + v);
+    i0 = mix(len - m1, vec4(0.0), empty);
+    i1 = mix(m1, vec4(0.0), empty);
+}
+
+// sweep_span_moments for four points: [lo, hi] less the hole (hole_lo, hole_hi) where holes is
+// 1 (and the result is not used where it is more).
+void sweep_span_moments4(vec4 lo, vec4 hi, vec4 hole_lo, vec4 hole_hi, vec4 holes, out vec4 i0,
+                         out vec4 i1)
+{
+    bvec4 one = greaterThan(holes, vec4(0.0));
+    vec4 a0, a1, b0, b1;
+    sweep_interval_moments4(lo, mix(hi, min(hi, hole_lo), one), a0, a1);
+    sweep_interval_moments4(max(lo, hole_hi), hi, b0, b1);
+    i0 = mix(a0, a0 + b0, one);
+    i1 = mix(a1, a1 + b1, one);
+}
+
+// sweep_coverage_edges at the four points (xs[k], ys[k]) of one sweep, in one pass over its
+// edges: each edge is loaded once for the four. Point k's (i0, i1) is (i0[k], i1[k]), the
+// same arithmetic as sweep_coverage_edges applies to that point alone.
+void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, out vec4 i0,
+                           out vec4 i1)
+{
+    i0 = i1 = vec4(0.0);
+    if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return;
+    vec4 lo_p = vec4(0.0), hi_p = vec4(1.0), lo_n = vec4(0.0), hi_n = vec4(1.0);
+    vec4 hole_lo_p = vec4(2.0), hole_hi_p = vec4(2.0);
+    vec4 hole_lo_n = vec4(2.0), hole_hi_n = vec4(2.0);
+    vec4 holes_p = vec4(0.0), holes_n = vec4(0.0);
+    bool live = false;
+    for (uint i = 0u; i < n; i++) {
+        sweep_edge e = SWEEP_EDGE(i);
+        if (e.k.w == 0.0) continue; // dead: allows every t for every point
+        live = true;
+        vec4 c0 = e.k.x + e.g.x * xs + e.g.z * ys, c1 = e.k.y + e.g.y * xs + e.g.w * ys;
+        float c2 = e.k.z;
+        // sweep_roots
+        vec4 disc = c1 * c1 - 4.0 * c2 * c0;
+        vec4 sgn = mix(vec4(-1.0), vec4(1.0), greaterThanEqual(c1, vec4(0.0)));
+        vec4 q = -0.5 * (c1 + sgn * sqrt(max(disc, vec4(0.0))));
+        bvec4 real = greaterThanEqual(disc, vec4(0.0));
+        vec4 ru = mix(vec4(2.0), q / c2, sweep_and4(real, lessThan(abs(q), vec4(abs(c2)))));
+        vec4 rv = mix(vec4(2.0), c0 / q, sweep_and4(real, lessThan(abs(c0), abs(q))));
+        bvec4 in_u = sweep_and4(greaterThan(ru, vec4(0.0)), lessThan(ru, vec4(1.0)));
+        bvec4 in_v = sweep_and4(greaterThan(rv, vec4(0.0)), lessThan(rv, vec4(1.0)));
+        vec4 u = mix(vec4(1.0), ru, in_u), v = mix(vec4(1.0), rv, in_v);
+        vec4 r1 = min(u, v), r2 = max(u, v);
+        // sweep_piece_signs
+        vec4 lead = mix(mix(vec4(c2), c1, notEqual(c1, vec4(0.0))), c0, notEqual(c0, vec4(0.0)));
+        bvec4 first = greaterThan(lead, vec4(0.0));
+        bvec4 second = notEqual(sweep_or4(in_u, in_v), first);
+        bvec4 third = mix(second, first, sweep_and4(in_u, in_v));
+        sweep_allow4(first, second, third, r1, r2, lo_p, hi_p, hole_lo_p, hole_hi_p, holes_p);
+        sweep_allow4(not(first), not(second), not(third), r1, r2, lo_n, hi_n, hole_lo_n,
+                     hole_hi_n, holes_n);
+    }
+    if (!live) return;
+    vec4 p0, p1, n0, n1;
+    sweep_span_moments4(lo_p, hi_p, hole_lo_p, hole_hi_p, holes_p, p0, p1);
+    sweep_span_moments4(lo_n, hi_n, hole_lo_n, hole_hi_n, holes_n, n0, n1);
+    i0 = p0 + n0;
+    i1 = p1 + n1;
+    bvec4 bad = sweep_or4(sweep_or4(isnan(xs), isinf(xs)), sweep_or4(isnan(ys), isinf(ys)));
+    bvec4 some = sweep_or4(greaterThan(hi_p, lo_p), greaterThan(hi_n, lo_n));
+    bvec4 walk = sweep_and4(some, sweep_or4(greaterThan(holes_p, vec4(1.0)),
+                                            greaterThan(holes_n, vec4(1.0))));
+    for (int k = 0; k < 4; k++) // more than one hole: the general walk, rare
+        if (walk[k] && !bad[k]) {
+            vec2 s = sweep_coverage_pieces(vec2(xs[k], ys[k]), n, tol, reach);
+            i0[k] = s.x;
+            i1[k] = s.y;
+        }
+    i0 = mix(i0, vec4(0.0), bad);
+    i1 = mix(i1, vec4(0.0), bad);
+}
+
 // sweep_coverage with its tolerance, sweep_tolerance(n), made once per sweep by the caller.
 vec2 sweep_coverage_tol(vec2 x, uint n, float tol)
 {

@@ -1,11 +1,13 @@
-// GPU test of the sweep integral: one invocation per case evaluates sweep_coverage.
+// GPU test of the sweep integral: one invocation per case evaluates sweep_coverage, or, with
+// push.four set, sweep_coverage_edges4 at its case's point and the three others of its group
+// of four (k & ~3 .. k | 3, on the same sweep), keeping its own point's result.
 // Layout (std430, all in src/gpu/sweep_test_layout.h):
 //   binding 0  readonly  vec2  vertices[]  case k: P_a[i] = vertices[first + i],
 //                                          P_b[i] = vertices[first + n + i]
 //   binding 1  readonly  uvec4 cases[]     { first, n, 0, 0 }
 //   binding 2  readonly  vec2  points[]    the point x of case k
 //   binding 3  writeonly vec2  results[]   (i0, i1) of case k
-//   push constant        uint  case_count
+//   push constant        uint  case_count, four
 #version 450
 #extension GL_GOOGLE_include_directive : require
 
@@ -17,7 +19,7 @@ layout(std430, binding = SWEEP_TEST_BINDING_VERTICES) readonly buffer Vertices {
 layout(std430, binding = SWEEP_TEST_BINDING_CASES) readonly buffer Cases { uvec4 cases[]; };
 layout(std430, binding = SWEEP_TEST_BINDING_POINTS) readonly buffer Points { vec2 points[]; };
 layout(std430, binding = SWEEP_TEST_BINDING_RESULTS) writeonly buffer Results { vec2 results[]; };
-layout(push_constant) uniform Push { uint case_count; } push;
+layout(push_constant) uniform Push { uint case_count, four; } push;
 
 uint sweep_first;
 uint sweep_n;
@@ -32,5 +34,23 @@ void main()
     if (k >= push.case_count) return;
     sweep_first = cases[k].x;
     sweep_n = cases[k].y;
-    results[k] = sweep_coverage(points[k], sweep_n);
+    if (push.four == 0u) {
+        results[k] = sweep_coverage(points[k], sweep_n);
+        return;
+    }
+    vec4 xs, ys, i0, i1;
+    uint group = k & ~3u;
+    for (uint j = 0u; j < 4u; j++) {
+        uint q = group + j < push.case_count && cases[group + j].xy == cases[k].xy ? group + j : k;
+        xs[j] = points[q].x;
+        ys[j] = points[q].y;
+    }
+    uint n = sweep_n;
+    float tol = sweep_tolerance(n);
+    if (!(tol < 3.0e38)) {
+        results[k] = vec2(0.0);
+        return;
+    }
+    sweep_coverage_edges4(xs, ys, n, tol, sweep_reach(n), i0, i1);
+    results[k] = vec2(i0[k & 3u], i1[k & 3u]);
 }

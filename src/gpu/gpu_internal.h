@@ -61,8 +61,9 @@ typedef struct gpu_pipelines {
 
 #define GPU_TARGET_FORMAT VK_FORMAT_R32G32B32A32_SFLOAT
 /* Samples per pixel of the render target when the device offers them (else 1): the caustic
- * shader runs per sample and the resolve averages, so every pixel is area-sampled at this
- * many points instead of point-sampled at its centre. */
+ * shader evaluates every sample (once per sample, or once per pixel for all four where their
+ * positions are the standard ones) and the resolve averages, so every pixel is area-sampled at
+ * this many points instead of point-sampled at its centre. */
 #define GPU_TARGET_SAMPLES VK_SAMPLE_COUNT_4_BIT
 
 /* The sample count the device supports for the target: GPU_TARGET_SAMPLES or 1. */

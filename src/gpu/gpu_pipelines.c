@@ -5,6 +5,7 @@
 #include "gpu/gpu_internal.h"
 
 #include "caustic.frag.h"
+#include "caustic_loop.frag.h"
 #include "caustic_pixel.frag.h"
 #include "caustic.vert.h"
 #include "direct.frag.h"
@@ -184,13 +185,17 @@ cx_status gpu_pipelines_create(const vk_context *ctx, VkSampleCountFlagBits samp
                                gpu_pipelines *p, cx_diag *d)
 {
     *p = (gpu_pipelines){.samples = samples};
+    /* With the four standard sample positions known, the per-sample records are shaded once
+     * per pixel with the four points together; otherwise once per sample where it lies. */
+    bool loop = samples == VK_SAMPLE_COUNT_4_BIT && ctx->properties.limits.standardSampleLocations;
+    vk_shader_code caustic = loop ? CODE(caustic_loop_frag_spv) : CODE(caustic_frag_spv);
     if (create_set_layout(ctx, p, d) != CX_OK || create_set(ctx, p, d) != CX_OK ||
         create_compute(ctx, p, project_comp_spv, sizeof project_comp_spv, "project.comp",
                        &p->project, d) != CX_OK ||
         create_compute(ctx, p, sweeps_comp_spv, sizeof sweeps_comp_spv, "sweeps.comp",
                        &p->sweeps, d) != CX_OK ||
-        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), FAN, "caustic",
-                        &p->caustic, d) != CX_OK ||
+        create_graphics(ctx, p, CODE(caustic_vert_spv), caustic, FAN, "caustic", &p->caustic,
+                        d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_pixel_frag_spv), FAN,
                         "caustic per pixel", &p->caustic_pixel, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(fill_frag_spv), FAN, "fill",

@@ -7,6 +7,8 @@
  *   binding 2  readonly  vec2  points[]    the plane point x of case k
  *   binding 3  writeonly vec2  results[]   (i0, i1) = sweep_coverage(x, n) of case k
  *   push constant        uint  case_count  cases k >= case_count are not written
+ *                        uint  four        0: sweep_coverage; 1: sweep_coverage_edges4 at the
+ *                                          points of k's group of four (k & ~3 .. k | 3)
  *
  * Dispatch ceil(case_count / SWEEP_TEST_WORKGROUP_SIZE) workgroups; compare against
  * sweep_coverage() from src/gpu/sweep.h, remembering the shader works in float. */
@@ -18,6 +20,6 @@
 #define SWEEP_TEST_BINDING_CASES 1
 #define SWEEP_TEST_BINDING_POINTS 2
 #define SWEEP_TEST_BINDING_RESULTS 3
-#define SWEEP_TEST_PUSH_CONSTANT_BYTES 4
+#define SWEEP_TEST_PUSH_CONSTANT_BYTES 8
 
 #endif

@@ -466,7 +466,13 @@ int main(void)
         test_still(&r, &o);
         test_small(&r, &o);
         test_focus(&r, &o.s);
-        test_twin(&r, &o);
+        test_twin(&r, &o); /* 4 samples: shaded once per pixel where their positions are known */
+        gpu_renderer one = {0};
+        CHECK(gpu_renderer_create(&ctx, &(gpu_renderer_desc){.single_sample = true}, &one, &d) ==
+              CX_OK);
+        if (one.pipelines)
+            test_twin(&one, &o); /* the shader that runs once per sample */
+        gpu_renderer_destroy(&one);
         test_white(&r);
         test_direct(&ctx, &d65);
         test_sizes(&ctx);

@@ -157,15 +157,17 @@ static int fill_cases(float (*verts)[2], uint32_t (*cases)[4], float (*points)[2
     return count;
 }
 
-static cx_status run(const vk_context *ctx, sweep_gpu *g, uint32_t count, cx_diag *d)
+static cx_status run(const vk_context *ctx, sweep_gpu *g, uint32_t count, uint32_t four,
+                     cx_diag *d)
 {
+    uint32_t push[2] = {count, four};
     VkCommandBuffer cmd;
     if (vk_commands_begin(ctx, &cmd, d) != CX_OK)
         return d->status;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, g->pipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, g->layout, 0, 1, &g->set, 0,
                             NULL);
-    vkCmdPushConstants(cmd, g->layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &count);
+    vkCmdPushConstants(cmd, g->layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
     vkCmdDispatch(cmd, (count + SWEEP_TEST_WORKGROUP_SIZE - 1) / SWEEP_TEST_WORKGROUP_SIZE, 1, 1);
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
@@ -178,8 +180,8 @@ static int compare_doubles(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static void compare(int count, const float (*points)[2], const float (*results)[2],
-                    const sweep_case *rounded)
+static void compare(const char *what, int count, const float (*points)[2],
+                    const float (*results)[2], const sweep_case *rounded)
 {
     double *err = malloc(sizeof(double) * (size_t)count);
     for (int k = 0; k < count; k++) {
@@ -189,8 +191,8 @@ static void compare(int count, const float (*points)[2], const float (*results)[
         CHECK(isfinite(results[k][0]) && isfinite(results[k][1]));
     }
     qsort(err, (size_t)count, sizeof err[0], compare_doubles);
-    printf("GPU vs C twin over %d points: median %.3g, 99%% %.3g, max %.3g\n", count,
-           err[count / 2], err[(long)(0.99 * (count - 1))], err[count - 1]);
+    printf("%s on the GPU vs the C twin over %d points: median %.3g, 99%% %.3g, max %.3g\n",
+           what, count, err[count / 2], err[(long)(0.99 * (count - 1))], err[count - 1]);
     CHECK(err[(long)(0.99 * (count - 1))] <= 5e-5);
     CHECK(err[count - 1] <= 2e-3);
     free(err);
@@ -216,8 +218,26 @@ int main(void)
         make_buffers(&ctx, &g, sizes, &d) == CX_OK) {
         int count = fill_cases(g.buffers[0].mapped, g.buffers[1].mapped, g.buffers[2].mapped,
                                rounded);
-        if (run(&ctx, &g, (uint32_t)count, &d) == CX_OK)
-            compare(count, g.buffers[2].mapped, g.buffers[3].mapped, rounded);
+        float(*one)[2] = malloc(sizeof *one * (size_t)count);
+        CHECK(one != NULL);
+        if (one && run(&ctx, &g, (uint32_t)count, 0, &d) == CX_OK) {
+            compare("sweep_coverage", count, g.buffers[2].mapped, g.buffers[3].mapped, rounded);
+            memcpy(one, g.buffers[3].mapped, sizeof *one * (size_t)count);
+        }
+        /* The four-point form (the fragment shader's, caustic.frag) against the twin, and
+         * against the one-point form: the same arithmetic, so the same floats but where a
+         * compiler fuses differently. */
+        if (one && d.status == CX_OK && run(&ctx, &g, (uint32_t)count, 1, &d) == CX_OK) {
+            const float(*four)[2] = g.buffers[3].mapped;
+            compare("sweep_coverage_edges4", count, g.buffers[2].mapped, four, rounded);
+            double most = 0.0;
+            for (int k = 0; k < count; k++)
+                most = fmax(most, fmax(fabs(four[k][0] - one[k][0]),
+                                       fabs(four[k][1] - one[k][1])));
+            printf("four-point vs one-point form: max %.3g\n", most);
+            CHECK(most <= 1e-5);
+        }
+        free(one);
     }
     if (d.status != CX_OK) {
         diag_print(&d);
