@@ -1,11 +1,9 @@
-// The colour a draw record deposits at each sample point of the pixel (the shader runs per
-// sample; gl_SamplePosition is the pixel centre on a single-sample target), added into the
-// float target. Built three times: as is, for the records shaded per sample; with
-// CAUSTIC_SAMPLE_LOOP for the same records on a target with the four standard sample
-// positions, shaded once per pixel with the four points together; and with CAUSTIC_PER_PIXEL
-// for those deposited by exact pixel coverage (the same value at every sample, so shaded once
-// per pixel):
+// The colour a draw record deposits in a pixel, added into the float target (one sample per
+// pixel; the shader runs once per pixel). Built twice: as is, for the records evaluated at
+// points of the pixel, and with CAUSTIC_PER_PIXEL for those deposited by exact pixel
+// coverage:
 //   analytic sweep  c_a (ω_a i0 + f_a) + c_b (ω_b i1 + f_b),  (i0, i1) = sweep_coverage(x)
+//                   averaged over the pixel's points x
 //   flat polygon    c_a w_a (1 - t) + c_b w_b t                (t = 0 unless blending)
 #version 460
 #extension GL_GOOGLE_include_directive : require
@@ -55,8 +53,12 @@ void main()
     out_colour = vec4(rgb, 0.0);
 }
 #else
-// Records shaded per sample: analytic sweeps (jittered where their hull is grown), splats,
-// and flat polygons too many-sided for exact coverage.
+// Records evaluated at points of the pixel: analytic sweeps, and flat polygons too many-sided
+// for exact coverage. The integral is the mean over pc.samples points, one in each quarter of
+// the pixel with 4: for jittered records (their hull grown so that every pixel with a point in
+// the sweep is shaded) at positions hashed per pixel (sweep_jitter), for the others (a flat
+// share spread over their hull, which is not grown) at fixed ones. With 4 the points are
+// evaluated together (sweep_coverage_edges4, each edge loaded once for the four).
 // The fields of the record that this shader reads, from the vertex shader.
 gpu_sweep record_from_inputs()
 {
@@ -74,13 +76,29 @@ gpu_sweep record_from_inputs()
     return rec;
 }
 
-#ifdef CAUSTIC_SAMPLE_LOOP
-// The same records on a 4-sample target with the standard sample positions, shaded once per
-// pixel: the four sample points are evaluated together (sweep_coverage_edges4, which loads
-// each edge once for the four) and the mean over the covered samples is written to each of
-// them, so the resolve (the mean over all four) gives what shading each sample would.
-const vec2 standard_positions[4] =
+const vec2 fixed_points[4] =
     vec2[4](vec2(0.375, 0.125), vec2(0.875, 0.375), vec2(0.125, 0.625), vec2(0.625, 0.875));
+
+// (i0, i1) of the record at the pixel: the mean over its points.
+vec2 pixel_coverage(gpu_sweep rec)
+{
+    bool jittered = jittered_record(rec);
+    vec2 pixel = floor(gl_FragCoord.xy);
+    if (pc.samples != 4u) {
+        vec2 offset = jittered ? sweep_jitter(uvec2(pixel), 0u, 1u) : vec2(0.5);
+        return sweep_coverage_edges(pixel_point(pixel + offset) - rec.origin, rec.vertex_count,
+                                    0.0, 0.0);
+    }
+    vec4 xs, ys, i0, i1;
+    for (uint k = 0u; k < 4u; k++) {
+        vec2 offset = jittered ? sweep_jitter(uvec2(pixel), k, 4u) : fixed_points[k];
+        vec2 x = pixel_point(pixel + offset) - rec.origin;
+        xs[k] = x.x;
+        ys[k] = x.y;
+    }
+    sweep_coverage_edges4(xs, ys, rec.vertex_count, 0.0, 0.0, i0, i1);
+    return vec2(dot(i0, vec4(0.25)), dot(i1, vec4(0.25)));
+}
 
 void main()
 {
@@ -93,51 +111,11 @@ void main()
         vec2 w = vec2(rec.colour_a.w, rec.colour_b.w), it = vec2(0.0);
         if (w != vec2(0.0)) {
             g_edges = rec.hull_first;
-            bool jittered = jittered_record(rec);
-            vec2 pixel = floor(gl_FragCoord.xy);
-            vec4 xs, ys, covered;
-            uint mask = uint(gl_SampleMaskIn[0]);
-            for (int k = 0; k < 4; k++) {
-                vec2 offset = jittered ? sweep_jitter(uvec2(pixel), uint(k), 4u)
-                                       : standard_positions[k];
-                vec2 x = pixel_point(pixel + offset) - rec.origin;
-                xs[k] = x.x;
-                ys[k] = x.y;
-                covered[k] = (mask & (1u << uint(k))) != 0u ? 1.0 : 0.0;
-            }
-            vec4 i0, i1;
-            sweep_coverage_edges4(xs, ys, rec.vertex_count, 0.0, 0.0, i0, i1);
-            float count = dot(covered, vec4(1.0));
-            if (count > 0.0)
-                it = vec2(dot(i0, covered), dot(i1, covered)) / count;
+            it = pixel_coverage(rec);
         }
         rgb = rec.colour_a.rgb * (w.x * it.x + rec.spread.x) +
               rec.colour_b.rgb * (w.y * it.y + rec.spread.y);
     }
     out_colour = vec4(rgb, 0.0);
 }
-#else
-void main()
-{
-    gpu_sweep rec = record_from_inputs();
-    vec3 rgb;
-    if (rec.kind == GPU_SWEEP_POLY) {
-        rgb = rec.colour_a.rgb * (rec.colour_a.w * (1.0 - v_t)) +
-              rec.colour_b.rgb * (rec.colour_b.w * v_t);
-    } else {
-        vec2 w = vec2(rec.colour_a.w, rec.colour_b.w), it = vec2(0.0);
-        if (w != vec2(0.0)) {
-            g_edges = rec.hull_first;
-            vec2 offset = jittered_record(rec)
-                              ? sweep_jitter(uvec2(gl_FragCoord.xy), uint(gl_SampleID), pc.samples)
-                              : gl_SamplePosition;
-            vec2 x = pixel_point(floor(gl_FragCoord.xy) + offset);
-            it = sweep_coverage_edges(x - rec.origin, rec.vertex_count, 0.0, 0.0);
-        }
-        rgb = rec.colour_a.rgb * (w.x * it.x + rec.spread.x) +
-              rec.colour_b.rgb * (w.y * it.y + rec.spread.y);
-    }
-    out_colour = vec4(rgb, 0.0);
-}
-#endif
 #endif

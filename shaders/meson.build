@@ -46,15 +46,4 @@ shader_headers += custom_target('caustic_pixel_frag_spv',
              '-I' + meson.current_source_dir(),
              '-I' + meson.project_source_root() / 'src',
              '-o', '@OUTPUT@', '@INPUT@'])
-# ... and the variant that shades the per-sample records once per pixel, the four sample
-# points together (where the target has the four standard sample positions).
-shader_headers += custom_target('caustic_loop_frag_spv',
-  input : 'caustic.frag',
-  output : 'caustic_loop.frag.h',
-  depfile : 'caustic_loop.frag.d',
-  command : [glslang, '-V', '--target-env', 'vulkan1.3', '--quiet', '-DCAUSTIC_SAMPLE_LOOP',
-             '--depfile', '@DEPFILE@', '--vn', 'caustic_loop_frag_spv',
-             '-I' + meson.current_source_dir(),
-             '-I' + meson.project_source_root() / 'src',
-             '-o', '@OUTPUT@', '@INPUT@'])
 shader_inc = include_directories('.')

@@ -19,7 +19,7 @@ typedef struct bench_opts {
     int frames, width, height;
     bool has_device;
     int device;
-    bool single_sample; /* one sample per pixel, as the viewer's preview while things move */
+    bool single_sample; /* one point per pixel, as the viewer's preview while things move */
 } bench_opts;
 
 typedef struct bench_case {
@@ -200,7 +200,7 @@ int cli_bench_render(int argc, char **argv)
                "                             [--single-sample] [--device N] [scene options]\n"
                "Median GPU ms per frame (GPU timestamps) at 528x491 by default, direct light "
                "off.\n"
-               "  --single-sample      one sample per pixel instead of 4 (the viewer's preview\n"
+               "  --single-sample      one point per pixel instead of 4 (the viewer's preview\n"
                "                       while the light moves: --single-sample --width 256\n"
                "                       --height 256)\n%s",
                cli_scene_options_help());
@@ -214,7 +214,7 @@ int cli_bench_render(int argc, char **argv)
     if (s == CX_OK)
         s = setup(&o, &b, &d);
     if (s == CX_OK)
-        printf("device: %s, %dx%d, %d sample%s per pixel, %d frames per case (median)\n",
+        printf("device: %s, %dx%d, %d point%s per pixel, %d frames per case (median)\n",
                b.ctx.properties.deviceName, b.renderer.width, b.renderer.height,
                b.renderer.samples, b.renderer.samples == 1 ? "" : "s", o.frames);
     for (size_t k = 0; s == CX_OK && k < sizeof cases / sizeof cases[0]; k++)

@@ -56,20 +56,16 @@ typedef struct gpu_pipelines {
     VkDescriptorSet set;
     VkPipeline project, sweeps;      /* compute */
     VkPipeline caustic, caustic_pixel, fill, direct; /* graphics */
-    VkSampleCountFlagBits samples;    /* of the render target */
 } gpu_pipelines;
 
 #define GPU_TARGET_FORMAT VK_FORMAT_R32G32B32A32_SFLOAT
-/* Samples per pixel of the render target when the device offers them (else 1): the caustic
- * shader evaluates every sample (once per sample, or once per pixel for all four where their
- * positions are the standard ones) and the resolve averages, so every pixel is area-sampled at
- * this many points instead of point-sampled at its centre. */
-#define GPU_TARGET_SAMPLES VK_SAMPLE_COUNT_4_BIT
+/* Points per pixel at which the caustic shader evaluates the integral, one in each quarter of
+ * the pixel (sweep_jitter), and averages: every pixel is area-sampled at this many points
+ * instead of point-sampled at its centre. The target has one sample per pixel; the shader runs
+ * once per pixel and evaluates the points together (caustic.frag). */
+#define GPU_POINTS_PER_PIXEL 4
 
-/* The sample count the device supports for the target: GPU_TARGET_SAMPLES or 1. */
-VkSampleCountFlagBits gpu_target_samples(const vk_context *ctx);
-cx_status gpu_pipelines_create(const vk_context *ctx, VkSampleCountFlagBits samples,
-                               gpu_pipelines *p, cx_diag *d);
+cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, cx_diag *d);
 void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p);
 /* Points the descriptor set at the buffers, one per GPU_BINDING_*. */
 void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer *buffers);

@@ -142,7 +142,7 @@ GPU_STRUCT_BEGIN(gpu_push)
     GPU_UINT(width);
     GPU_UINT(height);
     GPU_UINT(shadow_count); /* vertices of the shadow polygon, 0 = no shadow */
-    GPU_UINT(samples);      /* samples per pixel of the render target */
+    GPU_UINT(samples);      /* points per pixel the caustic is evaluated at: 4, or 1 */
     GPU_FLOAT(dilate);      /* pixels by which jittered records' hulls grow (gpu_dilate_pixels) */
 GPU_STRUCT_END(gpu_push)
 

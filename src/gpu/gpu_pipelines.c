@@ -5,7 +5,6 @@
 #include "gpu/gpu_internal.h"
 
 #include "caustic.frag.h"
-#include "caustic_loop.frag.h"
 #include "caustic_pixel.frag.h"
 #include "caustic.vert.h"
 #include "direct.frag.h"
@@ -93,7 +92,7 @@ static VkPipeline build_graphics(const vk_context *ctx, const gpu_pipelines *p,
 {
     VkPipelineMultisampleStateCreateInfo multisample = {
         .sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
-        .rasterizationSamples = p->samples};
+        .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
     VkPipelineVertexInputStateCreateInfo input = {
         .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     VkPipelineInputAssemblyStateCreateInfo assembly = {
@@ -169,33 +168,16 @@ static cx_status create_graphics(const vk_context *ctx, gpu_pipelines *p, vk_sha
 #define CODE(array) VK_SHADER_CODE(array)
 #define FAN VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN
 
-VkSampleCountFlagBits gpu_target_samples(const vk_context *ctx)
+cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, cx_diag *d)
 {
-    VkImageFormatProperties props;
-    VkResult r = vkGetPhysicalDeviceImageFormatProperties(
-        ctx->physical, GPU_TARGET_FORMAT, VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL,
-        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, 0, &props);
-    bool ok = r == VK_SUCCESS && (props.sampleCounts & GPU_TARGET_SAMPLES) &&
-              (ctx->properties.limits.framebufferColorSampleCounts & GPU_TARGET_SAMPLES) &&
-              ctx->sample_rate_shading;
-    return ok ? GPU_TARGET_SAMPLES : VK_SAMPLE_COUNT_1_BIT;
-}
-
-cx_status gpu_pipelines_create(const vk_context *ctx, VkSampleCountFlagBits samples,
-                               gpu_pipelines *p, cx_diag *d)
-{
-    *p = (gpu_pipelines){.samples = samples};
-    /* With the four standard sample positions known, the per-sample records are shaded once
-     * per pixel with the four points together; otherwise once per sample where it lies. */
-    bool loop = samples == VK_SAMPLE_COUNT_4_BIT && ctx->properties.limits.standardSampleLocations;
-    vk_shader_code caustic = loop ? CODE(caustic_loop_frag_spv) : CODE(caustic_frag_spv);
+    *p = (gpu_pipelines){0};
     if (create_set_layout(ctx, p, d) != CX_OK || create_set(ctx, p, d) != CX_OK ||
         create_compute(ctx, p, project_comp_spv, sizeof project_comp_spv, "project.comp",
                        &p->project, d) != CX_OK ||
         create_compute(ctx, p, sweeps_comp_spv, sizeof sweeps_comp_spv, "sweeps.comp",
                        &p->sweeps, d) != CX_OK ||
-        create_graphics(ctx, p, CODE(caustic_vert_spv), caustic, FAN, "caustic", &p->caustic,
-                        d) != CX_OK ||
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), FAN, "caustic",
+                        &p->caustic, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_pixel_frag_spv), FAN,
                         "caustic per pixel", &p->caustic_pixel, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(fill_frag_spv), FAN, "fill",

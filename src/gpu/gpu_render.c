@@ -17,12 +17,9 @@
 typedef struct gpu_targets {
     vk_buffer buffers[GPU_BINDING_COUNT];
     vk_buffer readback;
-    VkImage image;              /* single-sample: what is read back */
+    VkImage image;              /* the target, one sample per pixel: what is read back */
     VkDeviceMemory image_memory;
     VkImageView view;
-    VkImage msaa;               /* the multisampled target resolved into image, if any */
-    VkDeviceMemory msaa_memory;
-    VkImageView msaa_view;
     VkQueryPool queries;
     bool bound; /* the descriptor set points at the current buffers */
 } gpu_targets;
@@ -83,9 +80,8 @@ typedef struct colour_image {
     VkImageView *view;
 } colour_image;
 
-static cx_status create_image(gpu_renderer *r, VkSampleCountFlagBits samples,
-                              VkImageUsageFlags usage, const char *name, colour_image out,
-                              cx_diag *d)
+static cx_status create_image(gpu_renderer *r, VkImageUsageFlags usage, const char *name,
+                              colour_image out, cx_diag *d)
 {
     const vk_context *ctx = r->ctx;
     VkImageCreateInfo info = {.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO,
@@ -94,7 +90,7 @@ static cx_status create_image(gpu_renderer *r, VkSampleCountFlagBits samples,
                               .extent = {(uint32_t)r->width, (uint32_t)r->height, 1},
                               .mipLevels = 1,
                               .arrayLayers = 1,
-                              .samples = samples,
+                              .samples = VK_SAMPLE_COUNT_1_BIT,
                               .tiling = VK_IMAGE_TILING_OPTIMAL,
                               .usage = usage};
     if (vk_check(vkCreateImage(ctx->device, &info, NULL, out.image), "vkCreateImage", d) != CX_OK)
@@ -127,16 +123,10 @@ static cx_status create_targets(gpu_renderer *r, cx_diag *d)
     const vk_context *ctx = r->ctx;
     gpu_targets *t = r->targets;
     colour_image single = {&t->image, &t->image_memory, &t->view};
-    colour_image msaa = {&t->msaa, &t->msaa_memory, &t->msaa_view};
-    VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+                              VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
     if (check_target_format(ctx, d) != CX_OK ||
-        create_image(r, VK_SAMPLE_COUNT_1_BIT,
-                     usage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
-                     "plane irradiance", single, d) != CX_OK)
-        return d->status;
-    if (r->pipelines->samples != VK_SAMPLE_COUNT_1_BIT &&
-        create_image(r, r->pipelines->samples, usage, "plane irradiance, multisampled", msaa,
-                     d) != CX_OK)
+        create_image(r, usage, "plane irradiance", single, d) != CX_OK)
         return d->status;
     vk_buffer_desc readback = {.size_bytes = (VkDeviceSize)r->width * (VkDeviceSize)r->height *
                                              4 * sizeof(float),
@@ -190,8 +180,8 @@ cx_status gpu_renderer_create(const vk_context *ctx, const gpu_renderer_desc *de
         gpu_renderer_destroy(r);
         return diag_fail(d, CX_RUNTIME, "out of memory");
     }
-    r->samples = desc->single_sample ? 1 : (int)gpu_target_samples(ctx);
-    if (gpu_pipelines_create(ctx, (VkSampleCountFlagBits)r->samples, r->pipelines, d) != CX_OK ||
+    r->samples = desc->single_sample ? 1 : GPU_POINTS_PER_PIXEL;
+    if (gpu_pipelines_create(ctx, r->pipelines, d) != CX_OK ||
         create_targets(r, d) != CX_OK) {
         gpu_renderer_destroy(r);
         return d->status;
@@ -211,12 +201,6 @@ void gpu_renderer_destroy(gpu_renderer *r)
         vk_buffer_destroy(ctx, &t->readback);
         for (int k = GPU_BINDING_COUNT - 1; k >= 0; k--)
             vk_buffer_destroy(ctx, &t->buffers[k]);
-        if (t->msaa_view)
-            vkDestroyImageView(ctx->device, t->msaa_view, NULL);
-        if (t->msaa)
-            vkDestroyImage(ctx->device, t->msaa, NULL);
-        if (t->msaa_memory)
-            vkFreeMemory(ctx->device, t->msaa_memory, NULL);
         if (t->view)
             vkDestroyImageView(ctx->device, t->view, NULL);
         if (t->image)
@@ -278,19 +262,10 @@ static void set_vec4(float out[4], vec3 v, double w)
     out[0] = (float)v.x, out[1] = (float)v.y, out[2] = (float)v.z, out[3] = (float)w;
 }
 
-/* How far (in pixels) a jittered record's hull must grow so that every sample whose jittered
- * point lies in the sweep is rasterised. Sample k is shaded when its own position is inside
- * the grown hull, and evaluated at a point of its jitter cell (sweep_jitter): one quarter of
- * the pixel with 4 samples, which holds that sample's standard position (0.375, 0.125),
- * (0.875, 0.375), (0.125, 0.625) or (0.625, 0.875), at most 0.53 px from the cell's far corner;
- * the whole pixel with one sample at its centre, at most 0.71 px. Without the standard
- * positions, a point anywhere in the pixel may stand for a sample anywhere: 1.42 px. */
-static float dilate_pixels(const gpu_renderer *r)
-{
-    if (r->samples <= 1)
-        return 0.75f;
-    return r->samples == 4 && r->ctx->properties.limits.standardSampleLocations ? 0.6f : 1.5f;
-}
+/* How far (in pixels) a jittered record's hull must grow so that every pixel with a jittered
+ * point in the sweep is shaded. A pixel is shaded when its centre is inside the grown hull,
+ * and its points (sweep_jitter) lie anywhere in it, at most 0.71 px from the centre. */
+#define JITTER_DILATE_PIXELS 0.75f
 
 static gpu_push make_push(const gpu_renderer *r, const gpu_plan *plan, const double extent[4])
 {
@@ -311,7 +286,7 @@ static gpu_push make_push(const gpu_renderer *r, const gpu_plan *plan, const dou
     p.height = (uint32_t)r->height;
     p.shadow_count = (uint32_t)plan->shadow_count;
     p.samples = (uint32_t)r->samples;
-    p.dilate = dilate_pixels(r);
+    p.dilate = JITTER_DILATE_PIXELS;
     return p;
 }
 
@@ -363,8 +338,7 @@ static void to_attachment(VkCommandBuffer cmd, VkImage image)
                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT);
 }
 
-/* Renders into the multisampled target, resolved (averaged) into the single-sample image at
- * the end; or straight into the image when the device has no multisampled float target. */
+/* Renders into the target image, cleared first. */
 static void begin_rendering(const gpu_renderer *r, VkCommandBuffer cmd)
 {
     const gpu_targets *t = r->targets;
@@ -374,14 +348,6 @@ static void begin_rendering(const gpu_renderer *r, VkCommandBuffer cmd)
                                         .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                                         .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
                                         .storeOp = VK_ATTACHMENT_STORE_OP_STORE};
-    if (t->msaa) {
-        to_attachment(cmd, t->msaa);
-        colour.imageView = t->msaa_view;
-        colour.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        colour.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-        colour.resolveImageView = t->view;
-        colour.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    }
     VkRect2D area = {{0, 0}, {(uint32_t)r->width, (uint32_t)r->height}};
     VkRenderingInfo info = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
                             .renderArea = area,

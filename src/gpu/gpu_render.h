@@ -18,9 +18,9 @@
  *
  * Pixel (i, j), top row j = 0, is the plane point x = x0 + (i + ½)(x1 − x0)/W,
  * z = z0 + (j + ½)(z1 − z0)/H, in the plane coordinates of scene_plane_basis. The caustic is
- * evaluated at the device's 4 standard sample positions per pixel (where it has them) and
- * averaged; a polygon smaller than a pixel in both directions is deposited whole into the
- * pixel holding its centre. image_flux = Σ Y · pixel area converges to the plane flux as the
+ * evaluated at 4 points per pixel, one in each quarter at a position hashed from the pixel
+ * (sweep_jitter), and averaged; a polygon smaller than a pixel in both directions is deposited
+ * whole into the pixel holding its centre. image_flux = Σ Y · pixel area converges to the plane flux as the
  * pixels shrink against the caustic's polygons. Values are irradiance (lux for a sun in lux) times the light's colour. */
 #ifndef CAUSTICS_GPU_RENDER_H
 #define CAUSTICS_GPU_RENDER_H
@@ -48,7 +48,7 @@ typedef enum gpu_integrate {
 
 typedef struct gpu_renderer_desc {
     int width, height; /* 0 → GPU_DEFAULT_WIDTH × GPU_DEFAULT_HEIGHT */
-    bool single_sample; /* one sample per pixel (a fast preview) instead of the device's four */
+    bool single_sample; /* one point per pixel (a fast preview) instead of four */
 } gpu_renderer_desc;
 
 typedef struct gpu_frame_desc {
@@ -87,7 +87,7 @@ typedef struct gpu_image {
 typedef struct gpu_renderer {
     const vk_context *ctx;
     int width, height;
-    int samples; /* per pixel: 4 at the standard positions where the device has them, else 1 */
+    int samples; /* points per pixel the caustic is evaluated at: 4, or 1 for a preview */
     struct gpu_pipelines *pipelines;
     struct gpu_targets *targets;
 } gpu_renderer;

@@ -345,13 +345,11 @@ static cx_status check_features(vk_context *ctx, cx_diag *d)
                           : !f13.synchronization2        ? "synchronization2"
                           : !f13.maintenance4            ? "maintenance4"
                           : !f.features.multiDrawIndirect ? "multiDrawIndirect"
-                          : !f.features.sampleRateShading ? "sampleRateShading"
                           : !f.features.drawIndirectFirstInstance ? "drawIndirectFirstInstance"
                                                                   : NULL;
     if (missing)
         return diag_fail(d, CX_RUNTIME, "Vulkan device '%s' lacks the %s feature",
                          ctx->properties.deviceName, missing);
-    ctx->sample_rate_shading = f.features.sampleRateShading;
     return CX_OK;
 }
 
@@ -372,9 +370,7 @@ static cx_status create_device(vk_context *ctx, cx_diag *d)
     VkPhysicalDeviceFeatures2 features = {
         .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2,
         .pNext = &f13,
-        .features = {.multiDrawIndirect = VK_TRUE,
-                     .drawIndirectFirstInstance = VK_TRUE,
-                     .sampleRateShading = ctx->sample_rate_shading}};
+        .features = {.multiDrawIndirect = VK_TRUE, .drawIndirectFirstInstance = VK_TRUE}};
     const char *swapchain = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
     VkDeviceCreateInfo info = {.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO,
                                .pNext = &features,

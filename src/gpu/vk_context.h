@@ -51,7 +51,6 @@ typedef struct vk_context {
     bool validation;
     bool debug_utils;                   /* VK_EXT_debug_utils is enabled: names, messenger */
     uint32_t timestamp_valid_bits;      /* 0: the queue has no timestamps */
-    bool sample_rate_shading;           /* the feature is enabled (multisampled targets) */
     int message_count;                  /* validation warnings + errors */
     VkDeviceSize allocation_limit;      /* 0: none; else no allocation above it (tests) */
     PFN_vkSetDebugUtilsObjectNameEXT set_object_name;

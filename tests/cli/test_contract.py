@@ -62,7 +62,7 @@ for cmd in ("info", "trace", "render", "bench"):
 # The preview's configuration is benchmarked on a single-sample target, and says so.
 rc, out, err = run("bench", "render", valid, "--single-sample", "--width", "64", "--height", "64",
                    "--frames", "1")
-check(rc == 0 and "1 sample per pixel" in out and "fill floor" in out,
+check(rc == 0 and "1 point per pixel" in out and "fill floor" in out,
       f"bench render --single-sample: exit {rc}, {out[:200]} {err[:200]}")
 
 # No Vulkan driver at all (the loader is pointed at none): exit 1, one line saying how to

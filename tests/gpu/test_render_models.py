@@ -62,9 +62,10 @@ for bad in (["--width", "0"], ["--height", "16385"], ["--integrate", "blend:0"],
     check(p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, f"{bad}: {p.stderr}")
 
 # A failed GPU allocation (forced by the allocation limit at each of the renderer's sizes of
-# allocation): exit 1, one line, and nothing leaked — the validation layer, on, would report
-# any object left at device destruction on stderr.
-for limit in ("10000", "1000000", "5000000"):
+# allocation; the largest, the 528 x 491 float target and its read-back, are 4.1 MB): exit 1,
+# one line, and nothing leaked — the validation layer, on, would report any object left at
+# device destruction on stderr.
+for limit in ("10000", "1000000", "4000000"):
     env = dict(os.environ, CAUSTICS_VALIDATION="1", CAUSTICS_GPU_ALLOCATION_LIMIT=limit)
     p = subprocess.run([caustics, "render", os.path.join(models, "brilliant.gltf"), "-o", png],
                        capture_output=True, text=True, timeout=300, env=env)

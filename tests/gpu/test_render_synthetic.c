@@ -331,7 +331,7 @@ static void test_twin(gpu_renderer *r, const samples3 *o)
             peak = fmax(peak, fabs(rgb[c]));
         }
     }
-    printf("analytic vs C twin (%d jittered samples per pixel): worst %.3g of peak %.3g\n", n, worst,
+    printf("analytic vs C twin (%d jittered points per pixel): worst %.3g of peak %.3g\n", n, worst,
            peak);
     CHECK(peak > 0.0);
     CHECK(worst <= 1e-4 * peak);
@@ -466,12 +466,12 @@ int main(void)
         test_still(&r, &o);
         test_small(&r, &o);
         test_focus(&r, &o.s);
-        test_twin(&r, &o); /* 4 samples: shaded once per pixel where their positions are known */
+        test_twin(&r, &o); /* 4 points per pixel, evaluated together */
         gpu_renderer one = {0};
         CHECK(gpu_renderer_create(&ctx, &(gpu_renderer_desc){.single_sample = true}, &one, &d) ==
               CX_OK);
         if (one.pipelines)
-            test_twin(&one, &o); /* the shader that runs once per sample */
+            test_twin(&one, &o); /* 1 point per pixel */
         gpu_renderer_destroy(&one);
         test_white(&r);
         test_direct(&ctx, &d65);
