@@ -1,6 +1,9 @@
 /* caustics: spectral caustics of faceted gems. main only dispatches to the sub-commands. */
 #include <stdio.h>
 #include <string.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "caustics_config.h"
 #include "cli/cli.h"
@@ -35,8 +38,20 @@ static void print_usage(FILE *out)
                  "2 bad input or arguments (one line on stderr names the problem).\n");
 }
 
+/* The Vulkan driver (lavapipe above all, which bins and shades on the CPU) allocates and frees
+ * tens of MB each frame. glibc returns the freed top of its heap to the system once it exceeds
+ * 128 kB, and the next frame faults every page of it back in: keeping up to 256 MB of it cuts
+ * page faults fourfold and the CPU time of `caustics bench render` by about a fifth. */
+static void keep_freed_memory(void)
+{
+#ifdef __GLIBC__
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 int main(int argc, char **argv)
 {
+    keep_freed_memory();
     if (argc < 2) {
         fprintf(stderr, "caustics: no command given (try caustics --help)\n");
         return 2;
