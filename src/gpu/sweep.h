@@ -174,7 +174,7 @@ double sweep_polygon_area(const double (*p)[2], int n);
 /* Point of sample `sample` in pixel (px, py), as offsets in [0, 1)²: one cell of a 2 × 2
  * stratification (the whole pixel when samples is 1) at a position hashed from the pixel and
  * the sample — where the fragment shader evaluates the larger sweeps (their hulls are drawn
- * grown so every sample whose point is in the sweep is shaded, gpu_render.c). */
+ * grown so every pixel with a point in the sweep is shaded, gpu_render.c). */
 void sweep_jitter(uint32_t px, uint32_t py, uint32_t sample, uint32_t samples, double out[2]);
 
 /* Area of polygon p (closed and simple, either orientation, repeated vertices allowed, n ≤
