@@ -329,12 +329,15 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
 }
 
 // Replaces a jittered record's convex, counter-clockwise hull of h points by the smallest
-// rectangle that holds it, which has a side along one of its edges (the twin of
-// sweep_hull_rectangle in sweep.c). Rasterisers shade each triangle's pixel blocks on their
+// rectangle that holds it, which has a side along one of its edges (sweep_hull_rectangle in
+// sweep.c is its twin before the growth below). Rasterisers shade each triangle's pixel blocks on their
 // own, so the hull's fan of h - 2 thin triangles shades a small hull's blocks many times over;
-// the rectangle's two shade them about twice, over at most twice the hull's area. Returns the
-// new point count (h where no edge has a length).
-uint enclose_hull(uint first, uint h)
+// the rectangle's two shade them about twice, over at most twice the hull's area. The
+// rectangle is grown as dilate_hull grows a hull, but tighter: along each of its axes by the
+// pixel's half-width in that direction (and a fortieth of a pixel), which is how far a point of
+// a pixel can lie from the pixel's centre that way. Returns false, leaving the hull, where no
+// edge has a length.
+bool enclose_hull(uint first, uint h)
 {
     float best = 3.4e38;
     vec2 o = hulls[first], bu = vec2(1.0, 0.0), blo = vec2(0.0), bhi = vec2(0.0);
@@ -356,13 +359,17 @@ uint enclose_hull(uint first, uint h)
             bhi = hi;
         }
     }
-    if (!(best < 3.4e38)) return h;
-    vec2 w = vec2(-bu.y, bu.x);
+    if (!(best < 3.4e38)) return false;
+    vec2 w = vec2(-bu.y, bu.x), px = abs(pixel_size());
+    float margin = 0.025 * max(px.x, px.y);
+    vec2 grow = vec2(0.5 * dot(abs(bu), px), 0.5 * dot(abs(w), px)) + margin;
+    blo -= grow;
+    bhi += grow;
     hulls[first + 0u] = o + bu * blo.x + w * blo.y;
     hulls[first + 1u] = o + bu * bhi.x + w * blo.y;
     hulls[first + 2u] = o + bu * bhi.x + w * bhi.y;
     hulls[first + 3u] = o + bu * blo.x + w * bhi.y;
-    return 4u;
+    return true;
 }
 
 // Grows a jittered record's convex, counter-clockwise hull by pc.dilate pixels on every side,
@@ -412,11 +419,9 @@ void main()
         build_sweep(r, b, j, rec);
     uint fan = draws[r].x;
     rec.hull_count = rec.kind != GPU_SWEEP_POLY ? fan : 0u;
-    if (jittered_record(rec) && rec.hull_count > 4u) {
-        rec.hull_count = enclose_hull(rec.hull_first, rec.hull_count);
-        draws[r].x = rec.hull_count;
-    }
-    if (jittered_record(rec) && rec.hull_count >= 3u)
+    if (jittered_record(rec) && rec.hull_count > 4u && enclose_hull(rec.hull_first, rec.hull_count))
+        rec.hull_count = draws[r].x = 4u;
+    else if (jittered_record(rec) && rec.hull_count >= 3u)
         dilate_hull(rec);
     sweeps[r] = rec;
     if (rec.kind == GPU_SWEEP_HULL && rec.spread != vec2(0.0))
