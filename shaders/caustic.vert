@@ -16,7 +16,7 @@ layout(location = 3) flat out vec4 v_colour_b;
 layout(location = 4) flat out vec4 v_origin_spread;
 layout(location = 5) flat out uvec4 v_fields; // hull_first (where the edges are), vertex_count, kind
 
-// Corner c (0..3, counter-clockwise) of the box of lerp(a, b, t) grown by a pixel.
+// Corner c (0..3, counter-clockwise) of the box of lerp(a, b, t) grown by GPU_BOX_GROWTH pixels.
 vec2 grown_box_corner(gpu_sweep rec, float t, uint c)
 {
     vec2 lo = mix(plane[rec.poly_a], plane[rec.poly_b], t), hi = lo;
@@ -26,8 +26,8 @@ vec2 grown_box_corner(gpu_sweep rec, float t, uint c)
         hi = max(hi, q);
     }
     vec2 px = abs(pixel_size());
-    lo -= px;
-    hi += px;
+    lo -= GPU_BOX_GROWTH * px;
+    hi += GPU_BOX_GROWTH * px;
     return vec2(c == 1u || c == 2u ? hi.x : lo.x, c >= 2u ? hi.y : lo.y);
 }
 

@@ -165,8 +165,8 @@ bool still_record(uint n)
 }
 
 // Makes the record EXACT: each side with flux deposits flux.x (a) and flux.y (b) as a flat
-// polygon by exact pixel coverage, over the box of P_a ∪ P_b grown by a pixel. False (record
-// untouched) when a side with flux has no area: a focus, for the splat to take.
+// polygon by exact pixel coverage, over the box of P_a ∪ P_b grown by GPU_BOX_GROWTH pixels.
+// False (record untouched) when a side with flux has no area: a focus, for the splat to take.
 bool build_exact(inout gpu_sweep rec, uint n, vec2 flux)
 {
     vec2 ae_a = polygon_area_extent(g_pa, n, false), ae_b = polygon_area_extent(g_pb, n, false);
@@ -187,8 +187,8 @@ bool build_exact(inout gpu_sweep rec, uint n, vec2 flux)
         hi = max(hi, sweep_point(k, n));
     }
     vec2 pixel = abs((pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height)));
-    lo = g_origin + lo - pixel;
-    hi = g_origin + hi + pixel;
+    lo = g_origin + lo - GPU_BOX_GROWTH * pixel;
+    hi = g_origin + hi + GPU_BOX_GROWTH * pixel;
     hulls[rec.hull_first + 0u] = lo;
     hulls[rec.hull_first + 1u] = vec2(hi.x, lo.y);
     hulls[rec.hull_first + 2u] = hi;
@@ -330,9 +330,10 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
 
 // Replaces a jittered record's convex, counter-clockwise hull of h points by the smallest
 // rectangle that holds it, which has a side along one of its edges (sweep_hull_rectangle in
-// sweep.c is its twin before the growth below). Rasterisers shade each triangle's pixel blocks on their
-// own, so the hull's fan of h - 2 thin triangles shades a small hull's blocks many times over;
-// the rectangle's two shade them about twice, over at most twice the hull's area. The
+// sweep.c is its twin before the growth below). Rasterisers shade each triangle's pixel
+// blocks on their own, so the hull's fan of h - 2 thin triangles shades a small hull's blocks
+// many times over; the rectangle's two shade them about twice, over at most twice the hull's
+// area. The
 // rectangle is grown as dilate_hull grows a hull, but tighter: along each of its axes by the
 // pixel's half-width in that direction (and a fortieth of a pixel), which is how far a point of
 // a pixel can lie from the pixel's centre that way. Returns false, leaving the hull, where no

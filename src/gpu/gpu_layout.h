@@ -53,6 +53,11 @@
  * rainbow that spans a few pixels has no colour gradient to lose. */
 #define GPU_EXACT_MAX_PIXELS 16.0
 
+/* How far (in pixels) the box of a record deposited by exact pixel coverage grows on every
+ * side: a pixel that meets the box has its centre within half a pixel of it, and the target's
+ * one sample is the centre; the rest is a margin for the rasteriser's rounding. */
+#define GPU_BOX_GROWTH 0.525
+
 /* Polygons of more vertices than the sweep maths takes (SWEEP_MAX_VERTICES in sweep.glsl)
  * are drawn flat per sample, as in discrete mode. */
 #define GPU_SWEEP_MAX_VERTICES 64
@@ -108,9 +113,10 @@ GPU_STRUCT_END(gpu_batch)
 /* One draw: a sweep between polygons a and b, or a flat polygon. The fragment deposits
  *   HULL: c_a (w_a i0 + f_a) + c_b (w_b i1 + f_b),  (i0, i1) = sweep_coverage (when w ≠ 0)
  *   POLY: c_a w_a (1 − t) + c_b w_b t               over polygon lerp(a, b, t) (exact: times
- *         |lerp(a, b, t) ∩ pixel| / |pixel|, drawn over the polygon's box grown by a pixel)
+ *         |lerp(a, b, t) ∩ pixel| / |pixel|, drawn over the polygon's box grown by
+ *         GPU_BOX_GROWTH pixels)
  *   EXACT: (c_a w_a |a ∩ pixel| + c_b w_b |b ∩ pixel|) / |pixel|, over the hull (the box of
- *          a ∪ b grown by a pixel, so every pixel that meets a or b is wholly inside)
+ *          a ∪ b grown by GPU_BOX_GROWTH pixels, so every pixel that meets a or b is shaded)
  * where c is colour.rgb, w is colour.w and f = spread. */
 GPU_STRUCT_BEGIN(gpu_sweep)
     GPU_VEC4(colour_a);    /* rgb: sample a's colour per unit luminous flux; w: its weight */
