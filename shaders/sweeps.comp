@@ -186,7 +186,7 @@ bool build_exact(inout gpu_sweep rec, uint n, vec2 flux)
         lo = min(lo, sweep_point(k, n));
         hi = max(hi, sweep_point(k, n));
     }
-    vec2 pixel = abs((pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height)));
+    vec2 pixel = abs(pixel_size());
     lo = g_origin + lo - GPU_BOX_GROWTH * pixel;
     hi = g_origin + hi + GPU_BOX_GROWTH * pixel;
     hulls[rec.hull_first + 0u] = lo;
@@ -333,11 +333,10 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
 // sweep.c is its twin before the growth below). Rasterisers shade each triangle's pixel
 // blocks on their own, so the hull's fan of h - 2 thin triangles shades a small hull's blocks
 // many times over; the rectangle's two shade them about twice, over at most twice the hull's
-// area. The
-// rectangle is grown as dilate_hull grows a hull, but tighter: along each of its axes by the
-// pixel's half-width in that direction (and a fortieth of a pixel), which is how far a point of
-// a pixel can lie from the pixel's centre that way. Returns false, leaving the hull, where no
-// edge has a length.
+// area. The rectangle is grown as dilate_hull grows a hull, but tighter: along each of its axes
+// by the pixel's half-width in that direction (and a fortieth of a pixel), which is how far a
+// point of a pixel can lie from the pixel's centre that way. Returns false, leaving the hull,
+// where no edge has a length.
 bool enclose_hull(uint first, uint h)
 {
     float best = 3.4e38;
@@ -420,10 +419,12 @@ void main()
         build_sweep(r, b, j, rec);
     uint fan = draws[r].x;
     rec.hull_count = rec.kind != GPU_SWEEP_POLY ? fan : 0u;
-    if (jittered_record(rec) && rec.hull_count > 4u && enclose_hull(rec.hull_first, rec.hull_count))
-        rec.hull_count = draws[r].x = 4u;
-    else if (jittered_record(rec) && rec.hull_count >= 3u)
-        dilate_hull(rec);
+    if (jittered_record(rec) && rec.hull_count >= 3u) {
+        if (rec.hull_count > 4u && enclose_hull(rec.hull_first, rec.hull_count))
+            rec.hull_count = draws[r].x = 4u; // grown already
+        else
+            dilate_hull(rec);
+    }
     sweeps[r] = rec;
     if (rec.kind == GPU_SWEEP_HULL && rec.spread != vec2(0.0))
         atomicAdd(counters[GPU_COUNTER_FOCUS], 1u);

@@ -159,8 +159,9 @@ int sweep_hull(const double (*pa)[2], const double (*pb)[2], int n, double (*out
  * sweep_hull), written CCW to out[0 .. 3]: one of its sides lies along an edge of the polygon
  * (Freeman and Shapira, CACM 18(7), 1975), so each edge's direction is tried. Its area is at
  * most twice the polygon's. Returns 4, or 0 when no edge has a length or a value is not finite
- * (out is not written then). The fragment pass draws jittered sweeps over this rectangle, two
- * triangles, instead of the hull's fan of h − 2 thin ones (sweeps.comp, enclose_hull). */
+ * (out is not written then). The fragment pass draws jittered sweeps over this rectangle, grown
+ * by a pixel's half-width along its axes, two triangles instead of the hull's fan of h − 2 thin
+ * ones (sweeps.comp, enclose_hull). */
 int sweep_hull_rectangle(const double (*hull)[2], int h, double (*out)[2]);
 
 /* Crossing-number point-in-polygon test (any simple polygon, either orientation; boundary
