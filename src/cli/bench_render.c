@@ -1,6 +1,6 @@
 /* caustics bench render [SCENE]: median GPU time per frame of every integration mode at the
  * paper's 528×491 (Fig. 13), the fill-rate floor (the same analytic hulls with a constant
- * fragment shader), and a light-moving frame (trace + upload + GPU + read-back). Timings are
+ * fragment shader), their ratio from alternating frames, and a light-moving frame (trace + upload + GPU + read-back). Timings are
  * printed, never asserted. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -166,6 +166,37 @@ static cx_status bench_one(const bench_opts *o, bench_state *b, const bench_case
     return s;
 }
 
+/* The target ratio, analytic N = 3 over the fill floor, measured as a shared machine allows:
+ * the two kinds of frame alternate, so a slow minute slows both, and each pair's ratio is taken
+ * before the median. */
+static cx_status bench_ratio(const bench_opts *o, bench_state *b, cx_diag *d)
+{
+    bench_case analytic = cases[0], fill = cases[sizeof cases / sizeof cases[0] - 1];
+    if (retrace(b, analytic.wavelengths, d) != CX_OK)
+        return d->status;
+    gpu_frame_desc fa = frame_desc(b, &analytic), ff = frame_desc(b, &fill);
+    double *ms = calloc(3 * (size_t)o->frames, sizeof *ms);
+    double *ratio = ms, *a = ms + o->frames, *f = ms + 2 * o->frames;
+    gpu_frame_stats st;
+    cx_status s = ms ? gpu_render_frame(&b->renderer, &ff, NULL, &st, d) /* warm-up */
+                     : diag_fail(d, CX_RUNTIME, "out of memory");
+    for (int k = 0; s == CX_OK && k < o->frames; k++) {
+        s = gpu_render_frame(&b->renderer, &fa, NULL, &st, d);
+        a[k] = st.gpu_ms;
+        if (s == CX_OK)
+            s = gpu_render_frame(&b->renderer, &ff, NULL, &st, d);
+        f[k] = st.gpu_ms;
+        ratio[k] = f[k] > 0.0 ? a[k] / f[k] : 0.0;
+    }
+    if (s == CX_OK)
+        printf("%-11s N=%-3d over the fill floor, frames alternating: %.2fx (gpu %.3f ms over "
+               "%.3f ms)\n",
+               analytic.name, b->samples.count, median(ratio, o->frames), median(a, o->frames),
+               median(f, o->frames));
+    free(ms);
+    return s;
+}
+
 /* The light turns by a small angle each frame: everything is redone, trace included. */
 static cx_status bench_moving_light(const bench_opts *o, bench_state *b, cx_diag *d)
 {
@@ -199,7 +230,10 @@ int cli_bench_render(int argc, char **argv)
         printf("usage: caustics bench render [SCENE] [--frames N] [--width W] [--height H]\n"
                "                             [--single-sample] [--device N] [scene options]\n"
                "Median GPU ms per frame (GPU timestamps) at 528x491 by default, direct light "
-               "off.\n"
+               "off;\n"
+               "then analytic N=3 over the fill floor from alternating frames (the median of\n"
+               "the pairs' ratios), and the light-moving frame (trace + upload + GPU +\n"
+               "read-back).\n"
                "  --single-sample      one point per pixel instead of 4 (the viewer's preview\n"
                "                       while the light moves: --single-sample --width 256\n"
                "                       --height 256)\n%s",
@@ -219,6 +253,8 @@ int cli_bench_render(int argc, char **argv)
                b.renderer.samples, b.renderer.samples == 1 ? "" : "s", o.frames);
     for (size_t k = 0; s == CX_OK && k < sizeof cases / sizeof cases[0]; k++)
         s = bench_one(&o, &b, &cases[k], &d);
+    if (s == CX_OK)
+        s = bench_ratio(&o, &b, &d);
     if (s == CX_OK)
         s = bench_moving_light(&o, &b, &d);
     gpu_renderer_destroy(&b.renderer);

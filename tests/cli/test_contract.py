@@ -7,6 +7,7 @@ exactly one line on stderr, within 5 s. --help and --version: exit 0 on stdout.
 usage: test_contract.py CAUSTICS TESTDATA_DIR
 """
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
@@ -62,7 +63,8 @@ for cmd in ("info", "trace", "render", "bench"):
 # The preview's configuration is benchmarked on a single-sample target, and says so.
 rc, out, err = run("bench", "render", valid, "--single-sample", "--width", "64", "--height", "64",
                    "--frames", "1")
-check(rc == 0 and "1 point per pixel" in out and "fill floor" in out,
+check(rc == 0 and "1 point per pixel" in out and "fill floor" in out and
+      re.search(r"over the fill floor, frames alternating: \d+\.\d\dx", out),
       f"bench render --single-sample: exit {rc}, {out[:200]} {err[:200]}")
 
 # No Vulkan driver at all (the loader is pointed at none): exit 1, one line saying how to
