@@ -365,12 +365,19 @@ void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, out
     bvec4 some = sweep_or4(greaterThan(hi_p, lo_p), greaterThan(hi_n, lo_n));
     bvec4 walk = sweep_and4(some, sweep_or4(greaterThan(holes_p, vec4(1.0)),
                                             greaterThan(holes_n, vec4(1.0))));
-    for (int k = 0; k < 4; k++) // more than one hole: the general walk, rare
-        if (walk[k] && !bad[k]) {
-            vec2 s = sweep_coverage_pieces(vec2(xs[k], ys[k]), n, tol, reach);
-            i0[k] = s.x;
-            i1[k] = s.y;
-        }
+    // More than one hole: the general walk, rare. One loop takes the points that need it in
+    // turn: a CPU device runs a loop's body at least once even when no pixel enters it, so
+    // four guarded walks, one per point, would cost every pixel four passes of the walk.
+    uint todo = 0u;
+    for (int k = 0; k < 4; k++)
+        if (walk[k] && !bad[k]) todo |= 1u << uint(k);
+    while (todo != 0u) {
+        int k = findLSB(todo);
+        todo &= todo - 1u;
+        vec2 s = sweep_coverage_pieces(vec2(xs[k], ys[k]), n, tol, reach);
+        i0[k] = s.x;
+        i1[k] = s.y;
+    }
     i0 = mix(i0, vec4(0.0), bad);
     i1 = mix(i1, vec4(0.0), bad);
 }
