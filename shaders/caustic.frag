@@ -54,7 +54,7 @@ void main()
 }
 #else
 // Records evaluated at points of the pixel: analytic sweeps, and flat polygons too many-sided
-// for exact coverage. The integral is the mean over pc.samples points, one in each quarter of
+// for exact coverage. The integral is the mean over POINTS_PER_PIXEL points, one in each quarter of
 // the pixel with 4: for jittered records (their hull grown so that every pixel with a point in
 // the sweep is shaded) at positions hashed per pixel (sweep_jitter), for the others (a flat
 // share spread over their hull, which is not grown) at fixed ones. With 4 the points are
@@ -76,6 +76,8 @@ gpu_sweep record_from_inputs()
     return rec;
 }
 
+layout(constant_id = GPU_SPEC_POINTS_PER_PIXEL) const uint POINTS_PER_PIXEL = 4u;
+
 const vec2 fixed_points[4] =
     vec2[4](vec2(0.375, 0.125), vec2(0.875, 0.375), vec2(0.125, 0.625), vec2(0.625, 0.875));
 
@@ -84,7 +86,7 @@ vec2 pixel_coverage(gpu_sweep rec)
 {
     bool jittered = jittered_record(rec);
     vec2 pixel = floor(gl_FragCoord.xy);
-    if (pc.samples != 4u) {
+    if (POINTS_PER_PIXEL != 4u) {
         vec2 offset = jittered ? sweep_jitter(uvec2(pixel), 0u, 1u) : vec2(0.5);
         return sweep_coverage_edges(pixel_point(pixel + offset) - rec.origin, rec.vertex_count,
                                     0.0, 0.0);

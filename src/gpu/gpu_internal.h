@@ -65,7 +65,9 @@ typedef struct gpu_pipelines {
  * once per pixel and evaluates the points together (caustic.frag). */
 #define GPU_POINTS_PER_PIXEL 4
 
-cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, cx_diag *d);
+/* points_per_pixel: what caustic.frag evaluates the integral at, 4 or 1 (a preview). */
+cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int points_per_pixel,
+                               cx_diag *d);
 void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p);
 /* Points the descriptor set at the buffers, one per GPU_BINDING_*. */
 void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer *buffers);

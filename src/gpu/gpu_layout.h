@@ -36,6 +36,11 @@
 
 #define GPU_WORKGROUP_SIZE 64
 
+/* Specialisation constant of caustic.frag: the points per pixel the caustic is evaluated at
+ * (4, or 1 for a preview), fixed per renderer. A constant, not a push constant: CPU devices run
+ * both sides of a branch, loops included, so the other count's code would cost every pixel. */
+#define GPU_SPEC_POINTS_PER_PIXEL 0
+
 /* Integration modes (DESIGN §6). */
 #define GPU_MODE_ANALYTIC 0
 #define GPU_MODE_DISCRETE 1
@@ -148,7 +153,6 @@ GPU_STRUCT_BEGIN(gpu_push)
     GPU_UINT(width);
     GPU_UINT(height);
     GPU_UINT(shadow_count); /* vertices of the shadow polygon, 0 = no shadow */
-    GPU_UINT(samples);      /* points per pixel the caustic is evaluated at: 4, or 1 */
     GPU_FLOAT(dilate);      /* pixels by which jittered records' hulls grow (gpu_dilate_pixels) */
 GPU_STRUCT_END(gpu_push)
 
@@ -157,7 +161,7 @@ _Static_assert(sizeof(gpu_vertex) == 16, "gpu_vertex must match std430");
 _Static_assert(sizeof(gpu_beam) == 32, "gpu_beam must match std430");
 _Static_assert(sizeof(gpu_batch) == 32, "gpu_batch must match std430");
 _Static_assert(sizeof(gpu_sweep) == 80, "gpu_sweep must match std430");
-_Static_assert(sizeof(gpu_push) == 120, "gpu_push must match std430");
+_Static_assert(sizeof(gpu_push) == 116, "gpu_push must match std430");
 #endif
 
 #endif

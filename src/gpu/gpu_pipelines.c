@@ -148,14 +148,17 @@ static VkPipeline build_graphics(const vk_context *ctx, const gpu_pipelines *p,
 }
 
 
+/* spec: the fragment stage's specialisation constants, or NULL. */
 static cx_status create_graphics(const vk_context *ctx, gpu_pipelines *p, vk_shader_code vert,
-                                 vk_shader_code frag, VkPrimitiveTopology topology,
-                                 const char *name, VkPipeline *pipeline, cx_diag *d)
+                                 vk_shader_code frag, const VkSpecializationInfo *spec,
+                                 VkPrimitiveTopology topology, const char *name,
+                                 VkPipeline *pipeline, cx_diag *d)
 {
     VkShaderModule modules[2];
     VkPipelineShaderStageCreateInfo stages[2];
     if (vk_graphics_stages_create(ctx, vert, frag, name, modules, stages, d) != CX_OK)
         return d->status;
+    stages[1].pSpecializationInfo = spec;
     VkResult r;
     *pipeline = build_graphics(ctx, p, stages, topology, &r);
     cx_status s = vk_check(r, "vkCreateGraphicsPipelines", d);
@@ -168,21 +171,26 @@ static cx_status create_graphics(const vk_context *ctx, gpu_pipelines *p, vk_sha
 #define CODE(array) VK_SHADER_CODE(array)
 #define FAN VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN
 
-cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, cx_diag *d)
+cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int points_per_pixel,
+                               cx_diag *d)
 {
     *p = (gpu_pipelines){0};
+    uint32_t points = (uint32_t)points_per_pixel;
+    VkSpecializationMapEntry entry = {GPU_SPEC_POINTS_PER_PIXEL, 0, sizeof points};
+    VkSpecializationInfo spec = {
+        .mapEntryCount = 1, .pMapEntries = &entry, .dataSize = sizeof points, .pData = &points};
     if (create_set_layout(ctx, p, d) != CX_OK || create_set(ctx, p, d) != CX_OK ||
         create_compute(ctx, p, project_comp_spv, sizeof project_comp_spv, "project.comp",
                        &p->project, d) != CX_OK ||
         create_compute(ctx, p, sweeps_comp_spv, sizeof sweeps_comp_spv, "sweeps.comp",
                        &p->sweeps, d) != CX_OK ||
-        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), FAN, "caustic",
-                        &p->caustic, d) != CX_OK ||
-        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_pixel_frag_spv), FAN,
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), &spec, FAN,
+                        "caustic", &p->caustic, d) != CX_OK ||
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_pixel_frag_spv), NULL, FAN,
                         "caustic per pixel", &p->caustic_pixel, d) != CX_OK ||
-        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(fill_frag_spv), FAN, "fill",
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(fill_frag_spv), NULL, FAN, "fill",
                         &p->fill, d) != CX_OK ||
-        create_graphics(ctx, p, CODE(direct_vert_spv), CODE(direct_frag_spv),
+        create_graphics(ctx, p, CODE(direct_vert_spv), CODE(direct_frag_spv), NULL,
                         VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, "direct", &p->direct, d) != CX_OK) {
         gpu_pipelines_destroy(ctx, p);
         return d->status;

@@ -181,7 +181,7 @@ cx_status gpu_renderer_create(const vk_context *ctx, const gpu_renderer_desc *de
         return diag_fail(d, CX_RUNTIME, "out of memory");
     }
     r->samples = desc->single_sample ? 1 : GPU_POINTS_PER_PIXEL;
-    if (gpu_pipelines_create(ctx, r->pipelines, d) != CX_OK ||
+    if (gpu_pipelines_create(ctx, r->pipelines, r->samples, d) != CX_OK ||
         create_targets(r, d) != CX_OK) {
         gpu_renderer_destroy(r);
         return d->status;
@@ -285,7 +285,6 @@ static gpu_push make_push(const gpu_renderer *r, const gpu_plan *plan, const dou
     p.width = (uint32_t)r->width;
     p.height = (uint32_t)r->height;
     p.shadow_count = (uint32_t)plan->shadow_count;
-    p.samples = (uint32_t)r->samples;
     p.dilate = JITTER_DILATE_PIXELS;
     return p;
 }
