@@ -1,7 +1,8 @@
 // The colour a draw record deposits in a pixel, added into the float target (one sample per
-// pixel; the shader runs once per pixel). Built twice: as is, for the records evaluated at
-// points of the pixel, and with CAUSTIC_PER_PIXEL for those deposited by exact pixel
-// coverage:
+// pixel; the shader runs once per pixel). Built three times: as is, for the records evaluated
+// at points of the pixel; with CAUSTIC_FLIPPING for those among them whose polygon flips
+// through a line focus (their orientation is 0: both orientations are tested);
+// and with CAUSTIC_PER_PIXEL for those deposited by exact pixel coverage:
 //   analytic sweep  c_a (ω_a i0 + f_a) + c_b (ω_b i1 + f_b),  (i0, i1) = sweep_coverage(x)
 //                   averaged over the pixel's points x
 //   flat polygon    c_a w_a (1 - t) + c_b w_b t                (t = 0 unless blending)
@@ -24,6 +25,9 @@ vec2 g_origin;
 #define SWEEP_VERTEX_B(i) (plane[g_pb + (i)] - g_origin)
 // The edges the compute pass formed for this sweep (sweeps.comp, write_edges).
 #define SWEEP_EDGE(i) sweep_edge(edges[g_edges + 2u * (i)], edges[g_edges + 2u * (i) + 1u])
+#ifdef CAUSTIC_FLIPPING
+#define SWEEP_BOTH_ORIENTATIONS
+#endif
 #include "sweep.glsl"
 
 #ifdef CAUSTIC_PER_PIXEL
@@ -72,7 +76,7 @@ gpu_sweep record_from_inputs()
     rec.vertex_count = v_fields.y;
     rec.kind = v_fields.z;
     rec.hull_count = rec.exact = 0u;
-    rec.reserved = 0.0;
+    rec.orientation = uintBitsToFloat(v_fields.w);
     return rec;
 }
 
@@ -98,7 +102,7 @@ vec2 pixel_coverage(gpu_sweep rec)
         xs[k] = x.x;
         ys[k] = x.y;
     }
-    sweep_coverage_edges4(xs, ys, rec.vertex_count, 0.0, 0.0, i0, i1);
+    sweep_coverage_edges4(xs, ys, rec.vertex_count, 0.0, 0.0, rec.orientation, i0, i1);
     return vec2(dot(i0, vec4(0.25)), dot(i1, vec4(0.25)));
 }
 

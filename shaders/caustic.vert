@@ -14,7 +14,8 @@ layout(location = 1) flat out float v_t;
 layout(location = 2) flat out vec4 v_colour_a;
 layout(location = 3) flat out vec4 v_colour_b;
 layout(location = 4) flat out vec4 v_origin_spread;
-layout(location = 5) flat out uvec4 v_fields; // hull_first (where the edges are), vertex_count, kind
+// hull_first (where the edges are), vertex_count, kind, the orientation's float bits
+layout(location = 5) flat out uvec4 v_fields;
 
 // Corner c (0..3, counter-clockwise) of the box of lerp(a, b, t) grown by GPU_BOX_GROWTH pixels.
 vec2 grown_box_corner(gpu_sweep rec, float t, uint c)
@@ -53,6 +54,6 @@ void main()
     v_colour_a = rec.colour_a;
     v_colour_b = rec.colour_b;
     v_origin_spread = vec4(rec.origin, rec.spread);
-    v_fields = uvec4(rec.hull_first, rec.vertex_count, rec.kind, 0u);
+    v_fields = uvec4(rec.hull_first, rec.vertex_count, rec.kind, floatBitsToUint(rec.orientation));
     gl_Position = plane_to_clip(p);
 }

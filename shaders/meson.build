@@ -46,4 +46,26 @@ shader_headers += custom_target('caustic_pixel_frag_spv',
              '-I' + meson.current_source_dir(),
              '-I' + meson.project_source_root() / 'src',
              '-o', '@OUTPUT@', '@INPUT@'])
+# The variant for sweeps whose polygon flips (see caustic.frag).
+shader_headers += custom_target('caustic_flip_frag_spv',
+  input : 'caustic.frag',
+  output : 'caustic_flip.frag.h',
+  depfile : 'caustic_flip.frag.d',
+  command : [glslang, '-V', '--target-env', 'vulkan1.3', '--quiet', '-DCAUSTIC_FLIPPING',
+             '--depfile', '@DEPFILE@', '--vn', 'caustic_flip_frag_spv',
+             '-I' + meson.current_source_dir(),
+             '-I' + meson.project_source_root() / 'src',
+             '-o', '@OUTPUT@', '@INPUT@'])
+if fs.exists('sweep_test.comp')
+  shader_headers += custom_target('sweep_test_both_comp_spv',
+    input : 'sweep_test.comp',
+    output : 'sweep_test_both.comp.h',
+    depfile : 'sweep_test_both.comp.d',
+    command : [glslang, '-V', '--target-env', 'vulkan1.3', '--quiet',
+               '-DSWEEP_BOTH_ORIENTATIONS', '--depfile', '@DEPFILE@',
+               '--vn', 'sweep_test_both_comp_spv',
+               '-I' + meson.current_source_dir(),
+               '-I' + meson.project_source_root() / 'src',
+               '-o', '@OUTPUT@', '@INPUT@'])
+endif
 shader_inc = include_directories('.')

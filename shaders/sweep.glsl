@@ -96,6 +96,20 @@ float sweep_next_root(vec3 c, float after)
     return sweep_root_after(sweep_roots(c), after);
 }
 
+// The orientation P(t) keeps over [0, 1], from sweep_area_quadratic's coef: 1 (counter-
+// clockwise throughout), -1 (clockwise), or 0 where A(t) has a root in (0, 1) (a flip through
+// a line focus), vanishes, or is not finite.
+float sweep_orientation(vec3 coef)
+{
+    float s = max(abs(coef.x), max(abs(coef.y), abs(coef.z)));
+    if (!(s > 0.0) || !(s < 3.0e38)) return 0.0;
+    vec3 c = coef / s;
+    vec2 r = sweep_roots(c);
+    if ((r.x > 0.0 && r.x < 1.0) || (r.y > 0.0 && r.y < 1.0)) return 0.0;
+    float mid = (c.z * 0.5 + c.y) * 0.5 + c.x;
+    return mid > 0.0 ? 1.0 : mid < 0.0 ? -1.0 : 0.0;
+}
+
 // Largest |V|∞ over P_a and P_b: how far the sweep reaches from its frame's origin.
 float sweep_reach(uint n)
 {
@@ -136,6 +150,19 @@ sweep_edge sweep_edge_affine(uint n, uint i, float tol, float reach)
     float inv = s > 0.0 ? 1.0 / s : 1.0;
     e.k = vec4(k * inv, 1.0);
     e.g = g * inv;
+    return e;
+}
+
+// The edge with its sign turned by the sweep's orientation (sweep_orientation; 0 keeps it), so
+// that the points of a sweep of either orientation are where every edge is positive. Negation
+// keeps the roots (to rounding, where the linear coefficient is exactly zero) and flips the
+// signs between them, so either orientation's intervals become the other's.
+sweep_edge sweep_edge_oriented(sweep_edge e, float orientation)
+{
+    if (orientation < 0.0) {
+        e.k.xyz = -e.k.xyz;
+        e.g = -e.g;
+    }
     return e;
 }
 
@@ -317,17 +344,25 @@ void sweep_span_moments4(vec4 lo, vec4 hi, vec4 hole_lo, vec4 hole_hi, vec4 hole
 }
 
 // sweep_coverage_edges at the four points (xs[k], ys[k]) of one sweep, in one pass over its
-// edges: each edge is loaded once for the four. Point k's (i0, i1) is (i0[k], i1[k]), the
-// same arithmetic as sweep_coverage_edges applies to that point alone.
-void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, out vec4 i0,
-                           out vec4 i1)
+// edges: each edge is loaded once for the four. Point k's (i0, i1) is (i0[k], i1[k]), what
+// sweep_coverage_edges gives that point alone. The sweep's orientation (sweep_orientation)
+// must be given, and the edges turned by it (sweep_edge_oriented): then only the positive
+// orientation can hold a point, and only it is tested; where the polygon flips (orientation
+// 0) every point takes the general walk. An includer that defines SWEEP_BOTH_ORIENTATIONS
+// gets the form that tests both, whatever the orientation, for sweeps that flip.
+void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, float orientation,
+                           out vec4 i0, out vec4 i1)
 {
     i0 = i1 = vec4(0.0);
     if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return;
-    vec4 lo_p = vec4(0.0), hi_p = vec4(1.0), lo_n = vec4(0.0), hi_n = vec4(1.0);
+    vec4 lo_p = vec4(0.0), hi_p = vec4(1.0);
     vec4 hole_lo_p = vec4(2.0), hole_hi_p = vec4(2.0);
+    vec4 holes_p = vec4(0.0);
+#ifdef SWEEP_BOTH_ORIENTATIONS
+    vec4 lo_n = vec4(0.0), hi_n = vec4(1.0);
     vec4 hole_lo_n = vec4(2.0), hole_hi_n = vec4(2.0);
-    vec4 holes_p = vec4(0.0), holes_n = vec4(0.0);
+    vec4 holes_n = vec4(0.0);
+#endif
     bool live = false;
     for (uint i = 0u; i < n; i++) {
         sweep_edge e = SWEEP_EDGE(i);
@@ -352,22 +387,28 @@ void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, out
         bvec4 second = notEqual(sweep_or4(in_u, in_v), first);
         bvec4 third = mix(second, first, sweep_and4(in_u, in_v));
         sweep_allow4(first, second, third, r1, r2, lo_p, hi_p, hole_lo_p, hole_hi_p, holes_p);
+#ifdef SWEEP_BOTH_ORIENTATIONS
         sweep_allow4(not(first), not(second), not(third), r1, r2, lo_n, hi_n, hole_lo_n,
                      hole_hi_n, holes_n);
+#endif
     }
     if (!live) return;
-    vec4 p0, p1, n0, n1;
-    sweep_span_moments4(lo_p, hi_p, hole_lo_p, hole_hi_p, holes_p, p0, p1);
-    sweep_span_moments4(lo_n, hi_n, hole_lo_n, hole_hi_n, holes_n, n0, n1);
-    i0 = p0 + n0;
-    i1 = p1 + n1;
+    sweep_span_moments4(lo_p, hi_p, hole_lo_p, hole_hi_p, holes_p, i0, i1);
     bvec4 bad = sweep_or4(sweep_or4(isnan(xs), isinf(xs)), sweep_or4(isnan(ys), isinf(ys)));
-    bvec4 some = sweep_or4(greaterThan(hi_p, lo_p), greaterThan(hi_n, lo_n));
-    bvec4 walk = sweep_and4(some, sweep_or4(greaterThan(holes_p, vec4(1.0)),
-                                            greaterThan(holes_n, vec4(1.0))));
-    // More than one hole: the general walk, rare. One loop takes the points that need it in
-    // turn: a CPU device runs a loop's body at least once even when no pixel enters it, so
-    // four guarded walks, one per point, would cost every pixel four passes of the walk.
+    // More than one hole in an orientation that holds the point: the general walk, rare.
+    bvec4 walk = sweep_and4(greaterThan(hi_p, lo_p), greaterThan(holes_p, vec4(1.0)));
+#ifdef SWEEP_BOTH_ORIENTATIONS
+    vec4 n0, n1;
+    sweep_span_moments4(lo_n, hi_n, hole_lo_n, hole_hi_n, holes_n, n0, n1);
+    i0 += n0;
+    i1 += n1;
+    walk = sweep_or4(walk, sweep_and4(greaterThan(hi_n, lo_n), greaterThan(holes_n, vec4(1.0))));
+#else
+    if (orientation == 0.0) walk = bvec4(true);
+#endif
+    // One loop takes the points that need the walk in turn: a CPU device runs a loop's body at
+    // least once even when no pixel enters it, so four guarded walks, one per point, would cost
+    // every pixel four passes of the walk.
     uint todo = 0u;
     for (int k = 0; k < 4; k++)
         if (walk[k] && !bad[k]) todo |= 1u << uint(k);

@@ -1,5 +1,6 @@
 // GPU test of the sweep integral: one invocation per case evaluates sweep_coverage, or, with
-// push.four set, sweep_coverage_edges4 at its case's point and the three others of its group
+// push.four set, sweep_coverage_edges4 (edges turned by the sweep's orientation, as the compute
+// pass writes them) at its case's point and the three others of its group
 // of four (k & ~3 .. k | 3, on the same sweep), keeping its own point's result.
 // Layout (std430, all in src/gpu/sweep_test_layout.h):
 //   binding 0  readonly  vec2  vertices[]  case k: P_a[i] = vertices[first + i],
@@ -23,9 +24,13 @@ layout(push_constant) uniform Push { uint case_count, four; } push;
 
 uint sweep_first;
 uint sweep_n;
+float sweep_turn; // the orientation the edges are turned by (0: as formed)
 
 #define SWEEP_VERTEX_A(i) vertices[sweep_first + (i)]
 #define SWEEP_VERTEX_B(i) vertices[sweep_first + sweep_n + (i)]
+// The edges formed from the vertices as the fragment shader's are in the compute pass: turned
+// by the sweep's orientation (sweep_edge_oriented) for the four-point form.
+#define SWEEP_EDGE(i) sweep_edge_oriented(sweep_edge_affine(n, (i), tol, reach), sweep_turn)
 #include "sweep.glsl"
 
 void main()
@@ -34,6 +39,7 @@ void main()
     if (k >= push.case_count) return;
     sweep_first = cases[k].x;
     sweep_n = cases[k].y;
+    sweep_turn = 0.0;
     if (push.four == 0u) {
         results[k] = sweep_coverage(points[k], sweep_n);
         return;
@@ -51,6 +57,7 @@ void main()
         results[k] = vec2(0.0);
         return;
     }
-    sweep_coverage_edges4(xs, ys, n, tol, sweep_reach(n), i0, i1);
+    sweep_turn = sweep_orientation(sweep_area_quadratic(n));
+    sweep_coverage_edges4(xs, ys, n, tol, sweep_reach(n), sweep_turn, i0, i1);
     results[k] = vec2(i0[k & 3u], i1[k & 3u]);
 }

@@ -219,15 +219,16 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
     }
 }
 
-// The sweep's edges for its fragments (sweep_edge_affine), 2 vec4 each at its hull_first;
-// all dead when its tolerance is not finite, so that it covers nothing.
+// The sweep's edges for its fragments (sweep_edge_affine), turned by its orientation
+// (sweep_edge_oriented), 2 vec4 each at its hull_first; all dead when its tolerance is not
+// finite, so that it covers nothing.
 void write_edges(gpu_sweep rec, uint v)
 {
     float reach = sweep_reach(v), tol = sweep_tolerance(v);
     bool ok = tol < 3.0e38;
     for (uint i = 0u; i < v; i++) {
-        sweep_edge e = ok ? sweep_edge_affine(v, i, tol, reach)
-                          : sweep_edge(vec4(0.0), vec4(0.0));
+        sweep_edge e = sweep_edge(vec4(0.0), vec4(0.0));
+        if (ok) e = sweep_edge_oriented(sweep_edge_affine(v, i, tol, reach), rec.orientation);
         edges[rec.hull_first + 2u * i] = e.k;
         edges[rec.hull_first + 2u * i + 1u] = e.g;
     }
@@ -250,7 +251,9 @@ void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
         draws[r] = uvec4(fan_vertices(splat_pixel(rec, v, 0.5 * phi)), 1u, 0u, first_instance(r));
         return;
     }
-    vec2 omega = sweep_weights_scaled(phi.x, phi.y, sweep_area_quadratic(v), sweep_extent(v));
+    vec3 coef = sweep_area_quadratic(v);
+    vec2 omega = sweep_weights_scaled(phi.x, phi.y, coef, sweep_extent(v));
+    rec.orientation = sweep_orientation(coef);
     rec.colour_a.w = omega.x;
     rec.colour_b.w = omega.y;
     write_edges(rec, v);
@@ -410,7 +413,7 @@ void main()
     rec.kind = GPU_SWEEP_HULL;
     rec.hull_first = b.hull_first + j * max(2u * v, 4u);
     rec.exact = 0u;
-    rec.reserved = 0.0;
+    rec.orientation = 0.0;
     bool flat_polygon = pc.mode == GPU_MODE_DISCRETE || b.sample_count == 1u ||
                 (pc.mode == GPU_MODE_ANALYTIC && v > GPU_SWEEP_MAX_VERTICES);
     if (flat_polygon)
@@ -428,11 +431,14 @@ void main()
     sweeps[r] = rec;
     if (rec.kind == GPU_SWEEP_HULL && rec.spread != vec2(0.0))
         atomicAdd(counters[GPU_COUNTER_FOCUS], 1u);
-    // Records deposited by exact pixel coverage have the same value at every sample of a pixel:
-    // they go to the list drawn by the per-pixel pipeline; every other record is shaded per
-    // sample. Each record's slot in the other list draws no instance.
-    uvec4 args = draws[r];
+    // Three lists over the records, each record in one: those deposited by exact pixel coverage
+    // (drawn by the per-pixel pipeline), those whose polygon flips (draws from sweep_count on,
+    // drawn by the variant that tests both orientations), and the rest, evaluated at points of
+    // the pixel. Each record's slot in the other lists draws no instance.
+    uvec4 args = draws[r], none = uvec4(args.x, 0u, args.zw);
     bool per_pixel = rec.kind == GPU_SWEEP_EXACT || (rec.kind == GPU_SWEEP_POLY && rec.exact == 1u);
-    draws_pixel[r] = per_pixel ? args : uvec4(args.x, 0u, args.zw);
-    if (per_pixel) draws[r] = uvec4(args.x, 0u, args.zw);
+    bool flipping = !per_pixel && flipping_record(rec);
+    draws_pixel[r] = per_pixel ? args : none;
+    draws[pc.sweep_count + r] = flipping ? args : none;
+    if (per_pixel || flipping) draws[r] = none;
 }

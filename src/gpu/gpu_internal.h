@@ -55,7 +55,7 @@ typedef struct gpu_pipelines {
     VkDescriptorPool pool;
     VkDescriptorSet set;
     VkPipeline project, sweeps;      /* compute */
-    VkPipeline caustic, caustic_pixel, fill, direct; /* graphics */
+    VkPipeline caustic, caustic_flip, caustic_pixel, fill, direct; /* graphics */
 } gpu_pipelines;
 
 #define GPU_TARGET_FORMAT VK_FORMAT_R32G32B32A32_SFLOAT

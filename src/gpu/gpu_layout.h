@@ -21,7 +21,8 @@
 #define GPU_BINDING_PLANE 3       /* vec2[]: projected polygons, (S + 2) · V per batch */
 #define GPU_BINDING_SWEEPS 4      /* gpu_sweep[]: one record per draw */
 #define GPU_BINDING_HULLS 5       /* vec2[]: sweep hulls (analytic mode) */
-#define GPU_BINDING_DRAWS 6       /* VkDrawIndirectCommand[] as uvec4 */
+#define GPU_BINDING_DRAWS 6       /* VkDrawIndirectCommand[] as uvec4: the records shaded at points,
+                                   * then, from sweep_count on, those whose polygon flips */
 #define GPU_BINDING_SHADOW 7      /* vec2[]: the casters' shadow, a convex polygon (input) */
 #define GPU_BINDING_DRAWS_PIXEL 8 /* VkDrawIndirectCommand[]: the records shaded once per pixel */
 #define GPU_BINDING_COUNTERS 9    /* uint[GPU_COUNTER_COUNT]: what the compute pass counts */
@@ -135,7 +136,7 @@ GPU_STRUCT_BEGIN(gpu_sweep)
     GPU_UINT(hull_first);
     GPU_UINT(hull_count);
     GPU_UINT(exact);       /* POLY: 1 = drawn over its grown box, times its exact pixel coverage */
-    GPU_FLOAT(reserved);   /* std430 padding to 80 bytes */
+    GPU_FLOAT(orientation); /* HULL with edges: sweep_orientation, by which the edges are turned */
 GPU_STRUCT_END(gpu_sweep)
 
 /* Push constants shared by every stage (≤ 128 bytes, the guaranteed minimum). */

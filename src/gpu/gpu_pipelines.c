@@ -5,6 +5,7 @@
 #include "gpu/gpu_internal.h"
 
 #include "caustic.frag.h"
+#include "caustic_flip.frag.h"
 #include "caustic_pixel.frag.h"
 #include "caustic.vert.h"
 #include "direct.frag.h"
@@ -186,6 +187,8 @@ cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int poin
                        &p->sweeps, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), &spec, FAN,
                         "caustic", &p->caustic, d) != CX_OK ||
+        create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_flip_frag_spv), &spec, FAN,
+                        "caustic, flipping sweeps", &p->caustic_flip, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_pixel_frag_spv), NULL, FAN,
                         "caustic per pixel", &p->caustic_pixel, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(fill_frag_spv), NULL, FAN, "fill",
@@ -201,8 +204,8 @@ cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int poin
 void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p)
 {
     if (ctx->device) {
-        VkPipeline pipelines[] = {p->direct, p->fill, p->caustic_pixel, p->caustic, p->sweeps,
-                                  p->project};
+        VkPipeline pipelines[] = {p->direct,  p->fill,   p->caustic_pixel, p->caustic_flip,
+                                  p->caustic, p->sweeps, p->project};
         for (size_t k = 0; k < sizeof pipelines / sizeof pipelines[0]; k++)
             if (pipelines[k])
                 vkDestroyPipeline(ctx->device, pipelines[k], NULL);

@@ -233,7 +233,7 @@ static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_p
         [GPU_BINDING_PLANE] = (VkDeviceSize)plan->plane_count * 2 * sizeof(float),
         [GPU_BINDING_SWEEPS] = (VkDeviceSize)plan->sweep_count * sizeof(gpu_sweep),
         [GPU_BINDING_HULLS] = (VkDeviceSize)plan->hull_count * 2 * sizeof(float),
-        [GPU_BINDING_DRAWS] = (VkDeviceSize)plan->sweep_count * sizeof(VkDrawIndirectCommand),
+        [GPU_BINDING_DRAWS] = (VkDeviceSize)plan->sweep_count * 2 * sizeof(VkDrawIndirectCommand),
         [GPU_BINDING_SHADOW] = (VkDeviceSize)plan->shadow_count * 2 * sizeof(float),
         [GPU_BINDING_DRAWS_PIXEL] = (VkDeviceSize)plan->sweep_count * sizeof(VkDrawIndirectCommand),
         [GPU_BINDING_COUNTERS] = GPU_COUNTER_COUNT * sizeof(uint32_t),
@@ -370,17 +370,20 @@ static void record_raster(const gpu_renderer *r, VkCommandBuffer cmd, const gpu_
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->direct);
         vkCmdDraw(cmd, 3, 1, 0, 0);
     }
-    /* Two lists over the same records: those shaded per sample, those shaded per pixel. */
-    const int lists[2] = {GPU_BINDING_DRAWS, GPU_BINDING_DRAWS_PIXEL};
-    VkPipeline pipelines[2] = {p->caustic, p->caustic_pixel};
+    /* Three lists over the same records (sweeps.comp): those shaded at points of the pixel,
+     * those among them whose polygon flips, those shaded per pixel. */
+    const int lists[3] = {GPU_BINDING_DRAWS, GPU_BINDING_DRAWS, GPU_BINDING_DRAWS_PIXEL};
+    const long offsets[3] = {0, plan->sweep_count, 0};
+    VkPipeline pipelines[3] = {p->caustic, p->caustic_flip, p->caustic_pixel};
     long most = r->ctx->properties.limits.maxDrawIndirectCount;
-    for (int l = 0; l < 2; l++) {
+    for (int l = 0; l < 3; l++) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
                           desc->fill_only ? p->fill : pipelines[l]);
         VkBuffer draws = r->targets->buffers[lists[l]].buffer;
         for (long first = 0; first < plan->sweep_count; first += most) {
             long count = plan->sweep_count - first < most ? plan->sweep_count - first : most;
-            vkCmdDrawIndirect(cmd, draws, (VkDeviceSize)first * sizeof(VkDrawIndirectCommand),
+            vkCmdDrawIndirect(cmd, draws,
+                              (VkDeviceSize)(offsets[l] + first) * sizeof(VkDrawIndirectCommand),
                               (uint32_t)count, sizeof(VkDrawIndirectCommand));
         }
     }

@@ -327,6 +327,19 @@ static void sweep_abs_moments(const double coef[3], double m[2])
     }
 }
 
+int sweep_orientation(const double coef[3])
+{
+    double s = max2(fabs(coef[0]), absmax2(coef[1], coef[2])), c[3], r[2];
+    if (!(s > 0.0) || !(s < INFINITY))
+        return 0;
+    for (int m = 0; m < 3; m++) c[m] = coef[m] / s;
+    sweep_roots(c, r);
+    if ((r[0] > 0.0 && r[0] < 1.0) || (r[1] > 0.0 && r[1] < 1.0))
+        return 0;
+    double mid = (c[2] * 0.5 + c[1]) * 0.5 + c[0];
+    return mid > 0.0 ? 1 : mid < 0.0 ? -1 : 0;
+}
+
 int sweep_weights_scaled(double phi_a, double phi_b, const double coef[3], double extent,
                          double *omega_a, double *omega_b)
 {

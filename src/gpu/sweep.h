@@ -52,6 +52,14 @@
  * coef[0] + coef[1] + coef[2] = area(P_b). n < 1 or n > SWEEP_MAX_VERTICES gives zeros. */
 void sweep_area_quadratic(const double (*pa)[2], const double (*pb)[2], int n, double coef[3]);
 
+/* The orientation P(t) keeps over [0, 1], from coef of sweep_area_quadratic: +1 where A(t) has
+ * no root in (0, 1) and is positive (counter-clockwise throughout), −1 where it is negative, 0
+ * where A has a root inside (the polygon flips through a line focus) or vanishes, or coef is
+ * not finite. A convex polygon of one orientation holds x only where its edge functions all
+ * have that sign, so a coverage pass told the orientation tests that one alone (the GLSL
+ * sweep_coverage_edges4). */
+int sweep_orientation(const double coef[3]);
+
 /* The size of the sweep's polygons (not of its travel): the largest |V_i − V_0|∞ over all
  * vertices of P_a and of P_b. The length scale for the singular and coincidence tests. */
 double sweep_extent(const double (*pa)[2], const double (*pb)[2], int n);

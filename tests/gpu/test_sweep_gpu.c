@@ -13,6 +13,7 @@
 #include "gpu/sweep_test_layout.h"
 #include "gpu/vk_context.h"
 #include "sweep_test.comp.h"
+#include "sweep_test_both.comp.h"
 #include "tests/check.h"
 #include "tests/sweep/sweep_cases.h"
 
@@ -26,7 +27,7 @@ typedef struct sweep_gpu {
     VkPipelineLayout layout;
     VkDescriptorPool pool;
     VkDescriptorSet set;
-    VkPipeline pipeline;
+    VkPipeline pipeline, pipeline_both; /* the latter's four-point form tests both orientations */
 } sweep_gpu;
 
 static cx_status make_layouts(const vk_context *ctx, sweep_gpu *g, cx_diag *d)
@@ -65,11 +66,12 @@ static cx_status make_layouts(const vk_context *ctx, sweep_gpu *g, cx_diag *d)
                     "vkAllocateDescriptorSets", d);
 }
 
-static cx_status make_pipeline(const vk_context *ctx, sweep_gpu *g, cx_diag *d)
+static cx_status make_pipeline(const vk_context *ctx, sweep_gpu *g, const uint32_t *code,
+                               size_t size_bytes, VkPipeline *pipeline, cx_diag *d)
 {
     VkShaderModuleCreateInfo info = {.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
-                                     .codeSize = sizeof sweep_test_comp_spv,
-                                     .pCode = sweep_test_comp_spv};
+                                     .codeSize = size_bytes,
+                                     .pCode = code};
     VkShaderModule module;
     if (vk_check(vkCreateShaderModule(ctx->device, &info, NULL, &module), "vkCreateShaderModule",
                  d) != CX_OK)
@@ -82,7 +84,7 @@ static cx_status make_pipeline(const vk_context *ctx, sweep_gpu *g, cx_diag *d)
                   .pName = "main"},
         .layout = g->layout};
     cx_status s = vk_check(vkCreateComputePipelines(ctx->device, VK_NULL_HANDLE, 1, &pipe, NULL,
-                                                    &g->pipeline),
+                                                    pipeline),
                            "vkCreateComputePipelines", d);
     vkDestroyShaderModule(ctx->device, module, NULL);
     return s;
@@ -116,6 +118,8 @@ static void destroy(const vk_context *ctx, sweep_gpu *g)
 {
     if (g->pipeline)
         vkDestroyPipeline(ctx->device, g->pipeline, NULL);
+    if (g->pipeline_both)
+        vkDestroyPipeline(ctx->device, g->pipeline_both, NULL);
     if (g->pool)
         vkDestroyDescriptorPool(ctx->device, g->pool, NULL);
     if (g->layout)
@@ -157,14 +161,14 @@ static int fill_cases(float (*verts)[2], uint32_t (*cases)[4], float (*points)[2
     return count;
 }
 
-static cx_status run(const vk_context *ctx, sweep_gpu *g, uint32_t count, uint32_t four,
-                     cx_diag *d)
+static cx_status run(const vk_context *ctx, sweep_gpu *g, VkPipeline pipeline, uint32_t count,
+                     uint32_t four, cx_diag *d)
 {
     uint32_t push[2] = {count, four};
     VkCommandBuffer cmd;
     if (vk_commands_begin(ctx, &cmd, d) != CX_OK)
         return d->status;
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, g->pipeline);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, g->layout, 0, 1, &g->set, 0,
                             NULL);
     vkCmdPushConstants(cmd, g->layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
@@ -214,28 +218,60 @@ int main(void)
         sizeof(float) * 2 * CASE_COUNT};
     sweep_case *rounded = malloc(sizeof *rounded * CASE_COUNT);
     CHECK(rounded != NULL);
-    if (rounded && make_layouts(&ctx, &g, &d) == CX_OK && make_pipeline(&ctx, &g, &d) == CX_OK &&
+    if (rounded && make_layouts(&ctx, &g, &d) == CX_OK &&
+        make_pipeline(&ctx, &g, sweep_test_comp_spv, sizeof sweep_test_comp_spv, &g.pipeline,
+                      &d) == CX_OK &&
+        make_pipeline(&ctx, &g, sweep_test_both_comp_spv, sizeof sweep_test_both_comp_spv,
+                      &g.pipeline_both, &d) == CX_OK &&
         make_buffers(&ctx, &g, sizes, &d) == CX_OK) {
         int count = fill_cases(g.buffers[0].mapped, g.buffers[1].mapped, g.buffers[2].mapped,
                                rounded);
         float(*one)[2] = malloc(sizeof *one * (size_t)count);
         CHECK(one != NULL);
-        if (one && run(&ctx, &g, (uint32_t)count, 0, &d) == CX_OK) {
+        if (one && run(&ctx, &g, g.pipeline, (uint32_t)count, 0, &d) == CX_OK) {
             compare("sweep_coverage", count, g.buffers[2].mapped, g.buffers[3].mapped, rounded);
             memcpy(one, g.buffers[3].mapped, sizeof *one * (size_t)count);
         }
         /* The four-point form (the fragment shader's, caustic.frag) against the twin, and
-         * against the one-point form: the same arithmetic, so the same floats but where a
-         * compiler fuses differently. */
-        if (one && d.status == CX_OK && run(&ctx, &g, (uint32_t)count, 1, &d) == CX_OK) {
+         * against the one-point form. Sweeps that keep their orientation take the same
+         * arithmetic, so the same floats but where a compiler fuses differently, or where float
+         * rounding turns a degenerate end (a sweep to a point, whose area has a double root
+         * at t = 1) the other way for a few 1e-6 of t; those that flip take the general walk. */
+        if (one && d.status == CX_OK &&
+            run(&ctx, &g, g.pipeline, (uint32_t)count, 1, &d) == CX_OK) {
             const float(*four)[2] = g.buffers[3].mapped;
             compare("sweep_coverage_edges4", count, g.buffers[2].mapped, four, rounded);
+            double most[2] = {0.0, 0.0};
+            int flipping = 0;
+            for (int k = 0; k < count; k++) {
+                double coef[3];
+                sweep_area_quadratic(CONST2(rounded[k].a), CONST2(rounded[k].b), rounded[k].n,
+                                     coef);
+                int walk = sweep_orientation(coef) == 0;
+                flipping += walk;
+                most[walk] = fmax(most[walk], fmax(fabs(four[k][0] - one[k][0]),
+                                                   fabs(four[k][1] - one[k][1])));
+            }
+            printf("four-point vs one-point form: max %.3g where the orientation is kept, %.3g "
+                   "at the %d points of flipping sweeps\n",
+                   most[0], most[1], flipping);
+            CHECK(most[0] <= 3e-5);
+            CHECK(most[1] <= 1e-4);
+            CHECK(flipping > 0);
+        }
+        /* The form that tests both orientations (for the sweeps that flip), on every sweep. */
+        if (one && d.status == CX_OK &&
+            run(&ctx, &g, g.pipeline_both, (uint32_t)count, 1, &d) == CX_OK) {
+            const float(*both)[2] = g.buffers[3].mapped;
+            compare("sweep_coverage_edges4, both orientations", count, g.buffers[2].mapped, both,
+                    rounded);
             double most = 0.0;
             for (int k = 0; k < count; k++)
-                most = fmax(most, fmax(fabs(four[k][0] - one[k][0]),
-                                       fabs(four[k][1] - one[k][1])));
-            printf("four-point vs one-point form: max %.3g\n", most);
-            CHECK(most <= 1e-5);
+                most = fmax(most, fmax(fabs(both[k][0] - one[k][0]),
+                                       fabs(both[k][1] - one[k][1])));
+            printf("four-point form testing both orientations vs one-point form: max %.3g\n",
+                   most);
+            CHECK(most <= 3e-5);
         }
         free(one);
     }

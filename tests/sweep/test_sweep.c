@@ -190,6 +190,49 @@ static void test_area_quadratic(void)
     CHECK(none[0] == 0.0 && none[1] == 0.0 && none[2] == 0.0);
 }
 
+/* sweep_orientation against the area of P(t) itself (trapezoid_area, not the quadratic) at
+ * 2049 values of t: ±1 only where every area has that sign (to rounding), 0 only where the
+ * area comes near zero inside (0, 1). Flips through a line focus give 0; translations keep
+ * their orientation, either way round. */
+static void test_orientation(void)
+{
+    int wrong = 0, flips = 0, kept[2] = {0, 0}, translations = 0;
+    for (int r = 0; r < 900; r++) {
+        sweep_kind kind = (sweep_kind)(r % KIND_COUNT);
+        sweep_case s;
+        make_case(&s, kind);
+        double coef[3], p[SWEEP_MAX_VERTICES][2], lo = INFINITY, hi = -INFINITY, least = INFINITY;
+        sweep_area_quadratic(CONST2(s.a), CONST2(s.b), s.n, coef);
+        int o = sweep_orientation(coef);
+        for (int k = 0; k <= 2048; k++) {
+            double t = k / 2048.0;
+            blend(&s, t, p);
+            double a = trapezoid_area(CONST2(p), s.n);
+            lo = fmin(lo, a), hi = fmax(hi, a);
+            if (k > 0 && k < 2048)
+                least = fmin(least, fabs(a));
+        }
+        double size = fmax(fabs(lo), fabs(hi)), tol = 1e-9 * size;
+        if ((o == 1 && lo < -tol) || (o == -1 && hi > tol) || (o == 0 && least > 1e-3 * size))
+            wrong++;
+        flips += kind == KIND_FLIP && o == 0;
+        if (o != 0)
+            kept[o > 0]++;
+        translations += kind == KIND_TRANSLATE && o == 0;
+    }
+    printf("orientation: %d flips of 100 flip cases, %d kept CCW, %d kept CW, %d wrong\n", flips,
+           kept[1], kept[0], wrong);
+    CHECK(wrong == 0);
+    CHECK(flips > 50);
+    CHECK(kept[0] > 0 && kept[1] > 0);
+    CHECK(translations == 0);
+    CHECK(sweep_orientation((const double[3]){0.0, 0.0, 0.0}) == 0);
+    CHECK(sweep_orientation((const double[3]){NAN, 1.0, 0.0}) == 0);
+    CHECK(sweep_orientation((const double[3]){INFINITY, 1.0, 0.0}) == 0);
+    CHECK(sweep_orientation((const double[3]){1.0, -4.0, 4.0}) == 0); /* touches 0 at t = 1/2 */
+    CHECK(sweep_orientation((const double[3]){-2.0, 1.0, 0.0}) == -1); /* reaches 0 at t = 1 */
+}
+
 /* Simpson's rule for ∫ w(t) |area(P(t))| dt with w = 1 − t or t. |A| has kinks at its roots,
  * so the error is O(h²) there: 1e-8 relative with 2e4 intervals. */
 static void simpson_moments(const sweep_case *s, double m[2])
@@ -289,9 +332,13 @@ static void test_hull(void)
         int m = sweep_hull(CONST2(s.a), CONST2(s.b), s.n, h);
         double tol = 1e-12 * (1.0 + sweep_extent(CONST2(s.a), CONST2(s.b), s.n));
         if (m < 3 || m > 2 * s.n) { fails++; continue; }
-        for (int i = 0; i < m; i++) { /* strictly convex, CCW */
+        /* Convex and CCW: no turn to the right beyond rounding (repeated vertices moved by
+         * an ulp can leave three hull points that are collinear in float). */
+        for (int i = 0; i < m; i++) {
             const double *u = h[i], *v = h[(i + 1) % m], *w = h[(i + 2) % m];
-            if ((v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]) <= 0.0) fails++;
+            double turn = (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]);
+            if (turn < -1e-12 * hypot(v[0] - u[0], v[1] - u[1]) * hypot(w[0] - u[0], w[1] - u[1]))
+                fails++;
         }
         for (int k = 0; k <= 64; k++) { /* every P(t) lies inside */
             blend(&s, k / 64.0, p);
@@ -635,6 +682,7 @@ int main(int argc, char **argv)
         return 0;
     }
     test_area_quadratic();
+    test_orientation();
     test_coverage_brute();
     test_one_pass();
     test_noisy_repeats();
