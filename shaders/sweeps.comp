@@ -38,8 +38,9 @@ uint find_batch(uint r)
 
 uint first_instance(uint r) { return pc.mode == GPU_MODE_BLEND ? r * pc.blend_k : r; }
 
-// Point m of P_a ∪ P_b (m < 2n), relative to g_origin.
-vec2 sweep_point(uint m, uint n) { return m < n ? SWEEP_VERTEX_A(m) : SWEEP_VERTEX_B(m - n); }
+// Point m of P_a ∪ P_b (m < 2n), relative to g_origin: one load, from a chosen index (a CPU
+// device would load both sides of a choice between two loads).
+vec2 sweep_point(uint m, uint n) { return plane[m < n ? g_pa + m : g_pb + (m - n)] - g_origin; }
 
 // Signed area and size of polygon buffer[first ..], relative to its vertex 0.
 vec2 polygon_area_extent(uint first, uint n, bool hull)
@@ -86,8 +87,9 @@ uint build_hull(uint n, uint out_first)
     }
     vec2 lo = ps, hi = ps;
     for (uint k = 0u; k < m; k++) {
-        lo = min(lo, sweep_point(k, n));
-        hi = max(hi, sweep_point(k, n));
+        vec2 q = sweep_point(k, n);
+        lo = min(lo, q);
+        hi = max(hi, q);
     }
     hulls[out_first + 0u] = g_origin + lo;
     hulls[out_first + 1u] = g_origin + vec2(hi.x, lo.y);
@@ -127,8 +129,9 @@ bool sub_pixel(uint n)
 {
     vec2 lo = sweep_point(0u, n), hi = lo;
     for (uint k = 1u; k < 2u * n; k++) {
-        lo = min(lo, sweep_point(k, n));
-        hi = max(hi, sweep_point(k, n));
+        vec2 q = sweep_point(k, n);
+        lo = min(lo, q);
+        hi = max(hi, q);
     }
     vec2 pixel = (pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height));
     return all(lessThan(hi - lo, abs(pixel)));
@@ -183,8 +186,9 @@ bool build_exact(inout gpu_sweep rec, uint n, vec2 flux)
     uint to = flux.y != 0.0 || flux.x == 0.0 ? 2u * n : n;
     vec2 lo = sweep_point(from, n), hi = lo;
     for (uint k = from + 1u; k < to; k++) {
-        lo = min(lo, sweep_point(k, n));
-        hi = max(hi, sweep_point(k, n));
+        vec2 q = sweep_point(k, n);
+        lo = min(lo, q);
+        hi = max(hi, q);
     }
     vec2 pixel = abs(pixel_size());
     lo = g_origin + lo - GPU_BOX_GROWTH * pixel;
