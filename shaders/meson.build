@@ -23,49 +23,31 @@ if fs.exists('sweep_test.comp')
   shader_sources += 'sweep_test.comp'
 endif
 
-shader_headers = []
+# Each shader, and the variants compiled from one with a define: [name, source, defines].
+# caustic.frag has one for the records deposited by exact pixel coverage and one for the
+# sweeps whose polygon flips; sweep_test.comp one whose four-point form tests both
+# orientations (see the sources).
+shader_builds = []
 foreach s : shader_sources
-  symbol = s.underscorify() + '_spv'
+  shader_builds += [[s, s, []]]
+endforeach
+shader_builds += [['caustic_pixel.frag', 'caustic.frag', ['-DCAUSTIC_PER_PIXEL']],
+                  ['caustic_flip.frag', 'caustic.frag', ['-DCAUSTIC_FLIPPING']]]
+if fs.exists('sweep_test.comp')
+  shader_builds += [['sweep_test_both.comp', 'sweep_test.comp', ['-DSWEEP_BOTH_ORIENTATIONS']]]
+endif
+
+shader_headers = []
+foreach b : shader_builds
+  symbol = b[0].underscorify() + '_spv'
   shader_headers += custom_target(symbol,
-    input : s,
-    output : s + '.h',
-    depfile : s + '.d',
-    command : [glslang, '-V', '--target-env', 'vulkan1.3', '--quiet',
-               '--depfile', '@DEPFILE@', '--vn', symbol,
+    input : b[1],
+    output : b[0] + '.h',
+    depfile : b[0] + '.d',
+    command : [glslang, '-V', '--target-env', 'vulkan1.3', '--quiet'] + b[2] +
+              ['--depfile', '@DEPFILE@', '--vn', symbol,
                '-I' + meson.current_source_dir(),
                '-I' + meson.project_source_root() / 'src',
                '-o', '@OUTPUT@', '@INPUT@'])
 endforeach
-# The per-pixel variant of the caustic fragment shader (see caustic.frag).
-shader_headers += custom_target('caustic_pixel_frag_spv',
-  input : 'caustic.frag',
-  output : 'caustic_pixel.frag.h',
-  depfile : 'caustic_pixel.frag.d',
-  command : [glslang, '-V', '--target-env', 'vulkan1.3', '--quiet', '-DCAUSTIC_PER_PIXEL',
-             '--depfile', '@DEPFILE@', '--vn', 'caustic_pixel_frag_spv',
-             '-I' + meson.current_source_dir(),
-             '-I' + meson.project_source_root() / 'src',
-             '-o', '@OUTPUT@', '@INPUT@'])
-# The variant for sweeps whose polygon flips (see caustic.frag).
-shader_headers += custom_target('caustic_flip_frag_spv',
-  input : 'caustic.frag',
-  output : 'caustic_flip.frag.h',
-  depfile : 'caustic_flip.frag.d',
-  command : [glslang, '-V', '--target-env', 'vulkan1.3', '--quiet', '-DCAUSTIC_FLIPPING',
-             '--depfile', '@DEPFILE@', '--vn', 'caustic_flip_frag_spv',
-             '-I' + meson.current_source_dir(),
-             '-I' + meson.project_source_root() / 'src',
-             '-o', '@OUTPUT@', '@INPUT@'])
-if fs.exists('sweep_test.comp')
-  shader_headers += custom_target('sweep_test_both_comp_spv',
-    input : 'sweep_test.comp',
-    output : 'sweep_test_both.comp.h',
-    depfile : 'sweep_test_both.comp.d',
-    command : [glslang, '-V', '--target-env', 'vulkan1.3', '--quiet',
-               '-DSWEEP_BOTH_ORIENTATIONS', '--depfile', '@DEPFILE@',
-               '--vn', 'sweep_test_both_comp_spv',
-               '-I' + meson.current_source_dir(),
-               '-I' + meson.project_source_root() / 'src',
-               '-o', '@OUTPUT@', '@INPUT@'])
-endif
 shader_inc = include_directories('.')
