@@ -52,15 +52,6 @@ bool jittered_record(gpu_sweep rec)
            (rec.colour_a.w != 0.0 || rec.colour_b.w != 0.0);
 }
 
-// Sweeps evaluated with their edges whose polygon flips through a line focus within [0, 1]
-// (orientation 0, sweep_orientation): drawn from their own list by the shader variant that
-// tests both orientations (caustic.frag), so the common ones test one.
-bool flipping_record(gpu_sweep rec)
-{
-    return rec.kind == GPU_SWEEP_HULL && rec.orientation == 0.0 &&
-           (rec.colour_a.w != 0.0 || rec.colour_b.w != 0.0);
-}
-
 vec2 pixel_size() { return (pc.extent.zw - pc.extent.xy) / vec2(float(pc.width), float(pc.height)); }
 
 // Plane point -> clip space (Vulkan: y = -1 is the top row).

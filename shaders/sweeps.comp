@@ -403,6 +403,15 @@ void dilate_hull(gpu_sweep rec)
     }
 }
 
+// Sweeps evaluated with their edges whose polygon flips through a line focus within [0, 1]
+// (orientation 0, sweep_orientation): drawn from their own list by the shader variant that
+// tests both orientations (caustic.frag), so the common ones test one.
+bool flipping_record(gpu_sweep rec)
+{
+    return rec.kind == GPU_SWEEP_HULL && rec.orientation == 0.0 &&
+           (rec.colour_a.w != 0.0 || rec.colour_b.w != 0.0);
+}
+
 void main()
 {
     uint r = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x *

@@ -184,6 +184,12 @@ static int compare_doubles(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* How far apart two results for one point are. */
+static double apart(const float a[2], const float b[2])
+{
+    return fmax(fabs(a[0] - b[0]), fabs(a[1] - b[1]));
+}
+
 static void compare(const char *what, int count, const float (*points)[2],
                     const float (*results)[2], const sweep_case *rounded)
 {
@@ -249,8 +255,7 @@ int main(void)
                                      coef);
                 int walk = sweep_orientation(coef) == 0;
                 flipping += walk;
-                most[walk] = fmax(most[walk], fmax(fabs(four[k][0] - one[k][0]),
-                                                   fabs(four[k][1] - one[k][1])));
+                most[walk] = fmax(most[walk], apart(four[k], one[k]));
             }
             printf("four-point vs one-point form: max %.3g where the orientation is kept, %.3g "
                    "at the %d points of flipping sweeps\n",
@@ -267,8 +272,7 @@ int main(void)
                     rounded);
             double most = 0.0;
             for (int k = 0; k < count; k++)
-                most = fmax(most, fmax(fabs(both[k][0] - one[k][0]),
-                                       fabs(both[k][1] - one[k][1])));
+                most = fmax(most, apart(both[k], one[k]));
             printf("four-point form testing both orientations vs one-point form: max %.3g\n",
                    most);
             CHECK(most <= 3e-5);
