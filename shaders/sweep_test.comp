@@ -1,7 +1,8 @@
 // GPU test of the sweep integral: one invocation per case evaluates sweep_coverage, or, with
 // push.four set, sweep_coverage_edges4 (edges turned by the sweep's orientation, as the compute
-// pass writes them) at its case's point and the three others of its group
-// of four (k & ~3 .. k | 3, on the same sweep), keeping its own point's result.
+// pass writes them) at its case's point and the three others of its group of four (k & ~3 ..
+// k | 3, on the same sweep), keeping its own point's result. Built twice: as is, and with
+// SWEEP_BOTH_ORIENTATIONS for the four-point form that tests both (sweep.glsl).
 // Layout (std430, all in src/gpu/sweep_test_layout.h):
 //   binding 0  readonly  vec2  vertices[]  case k: P_a[i] = vertices[first + i],
 //                                          P_b[i] = vertices[first + n + i]
