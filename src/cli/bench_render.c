@@ -1,7 +1,7 @@
 /* caustics bench render [SCENE]: median GPU time per frame of every integration mode at the
  * paper's 528×491 (Fig. 13), the fill-rate floor (the same analytic hulls with a constant
- * fragment shader), their ratio from alternating frames, and a light-moving frame (trace + upload + GPU + read-back). Timings are
- * printed, never asserted. */
+ * fragment shader), their ratio from alternating frames, and a light-moving frame (trace +
+ * upload + GPU + read-back). Timings are printed, never asserted. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

@@ -74,16 +74,11 @@ static cx_status check_target_format(const vk_context *ctx, cx_diag *d)
     return CX_OK;
 }
 
-typedef struct colour_image {
-    VkImage *image;
-    VkDeviceMemory *memory;
-    VkImageView *view;
-} colour_image;
-
-static cx_status create_image(gpu_renderer *r, VkImageUsageFlags usage, const char *name,
-                              colour_image out, cx_diag *d)
+/* The target image: one sample per pixel, drawn into, copied out and sampled by the viewer. */
+static cx_status create_target_image(gpu_renderer *r, cx_diag *d)
 {
     const vk_context *ctx = r->ctx;
+    gpu_targets *t = r->targets;
     VkImageCreateInfo info = {.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO,
                               .imageType = VK_IMAGE_TYPE_2D,
                               .format = GPU_TARGET_FORMAT,
@@ -92,12 +87,14 @@ static cx_status create_image(gpu_renderer *r, VkImageUsageFlags usage, const ch
                               .arrayLayers = 1,
                               .samples = VK_SAMPLE_COUNT_1_BIT,
                               .tiling = VK_IMAGE_TILING_OPTIMAL,
-                              .usage = usage};
-    if (vk_check(vkCreateImage(ctx->device, &info, NULL, out.image), "vkCreateImage", d) != CX_OK)
+                              .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+                                       VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                                       VK_IMAGE_USAGE_SAMPLED_BIT};
+    if (vk_check(vkCreateImage(ctx->device, &info, NULL, &t->image), "vkCreateImage", d) != CX_OK)
         return d->status;
-    vk_set_name(ctx, VK_OBJECT_TYPE_IMAGE, (uint64_t)*out.image, name);
+    vk_set_name(ctx, VK_OBJECT_TYPE_IMAGE, (uint64_t)t->image, "plane irradiance");
     VkMemoryRequirements req;
-    vkGetImageMemoryRequirements(ctx->device, *out.image, &req);
+    vkGetImageMemoryRequirements(ctx->device, t->image, &req);
     int type = vk_memory_type(ctx, req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     if (type < 0)
         return diag_fail(d, CX_RUNTIME, "no memory type for the %dx%d target", r->width,
@@ -105,16 +102,16 @@ static cx_status create_image(gpu_renderer *r, VkImageUsageFlags usage, const ch
     VkMemoryAllocateInfo alloc = {.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
                                   .allocationSize = req.size,
                                   .memoryTypeIndex = (uint32_t)type};
-    if (vk_memory_allocate(ctx, &alloc, out.memory, d) != CX_OK ||
-        vk_check(vkBindImageMemory(ctx->device, *out.image, *out.memory, 0),
+    if (vk_memory_allocate(ctx, &alloc, &t->image_memory, d) != CX_OK ||
+        vk_check(vkBindImageMemory(ctx->device, t->image, t->image_memory, 0),
                  "vkBindImageMemory", d) != CX_OK)
         return d->status;
     VkImageViewCreateInfo view = {.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
-                                  .image = *out.image,
+                                  .image = t->image,
                                   .viewType = VK_IMAGE_VIEW_TYPE_2D,
                                   .format = GPU_TARGET_FORMAT,
                                   .subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}};
-    return vk_check(vkCreateImageView(ctx->device, &view, NULL, out.view), "vkCreateImageView",
+    return vk_check(vkCreateImageView(ctx->device, &view, NULL, &t->view), "vkCreateImageView",
                     d);
 }
 
@@ -122,11 +119,7 @@ static cx_status create_targets(gpu_renderer *r, cx_diag *d)
 {
     const vk_context *ctx = r->ctx;
     gpu_targets *t = r->targets;
-    colour_image single = {&t->image, &t->image_memory, &t->view};
-    VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
-                              VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    if (check_target_format(ctx, d) != CX_OK ||
-        create_image(r, usage, "plane irradiance", single, d) != CX_OK)
+    if (check_target_format(ctx, d) != CX_OK || create_target_image(r, d) != CX_OK)
         return d->status;
     vk_buffer_desc readback = {.size_bytes = (VkDeviceSize)r->width * (VkDeviceSize)r->height *
                                              4 * sizeof(float),

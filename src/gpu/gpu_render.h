@@ -20,8 +20,8 @@
  * z = z0 + (j + ½)(z1 − z0)/H, in the plane coordinates of scene_plane_basis. The caustic is
  * evaluated at 4 points per pixel, one in each quarter at a position hashed from the pixel
  * (sweep_jitter), and averaged; a polygon smaller than a pixel in both directions is deposited
- * whole into the pixel holding its centre. image_flux = Σ Y · pixel area converges to the plane flux as the
- * pixels shrink against the caustic's polygons. Values are irradiance (lux for a sun in lux) times the light's colour. */
+ * whole into the pixel holding its centre. image_flux = Σ Y · pixel area converges to the
+ * plane flux as the pixels shrink against the caustic's polygons. Values are irradiance (lux for a sun in lux) times the light's colour. */
 #ifndef CAUSTICS_GPU_RENDER_H
 #define CAUSTICS_GPU_RENDER_H
 
