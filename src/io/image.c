@@ -27,10 +27,35 @@ double io_srgb_encode(double v)
     return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1.0 / 2.4) - 0.055;
 }
 
-static int compare_doubles(const void *a, const void *b)
+/* Moves the k-th smallest of v[0..n) to v[k], the smaller ones before it and the larger after
+ * (Hoare's FIND with a median-of-three pivot): expected linear time where a sort of a whole
+ * image's luminances took most of the PNG's time. v holds no NaN. */
+static void select_kth(double *v, long n, long k)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
+    long lo = 0, hi = n - 1;
+    while (lo < hi) {
+        double a = v[lo], b = v[lo + (hi - lo) / 2], c = v[hi];
+        double pivot = a < b ? (b < c ? b : a < c ? c : a) : (a < c ? a : b < c ? c : b);
+        long i = lo, j = hi;
+        while (i <= j) {
+            while (v[i] < pivot)
+                i++;
+            while (v[j] > pivot)
+                j--;
+            if (i <= j) {
+                double t = v[i];
+                v[i++] = v[j];
+                v[j--] = t;
+            }
+        }
+        /* v[lo..j] <= pivot <= v[i..hi], and every element between j and i equals it */
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            return;
+    }
 }
 
 double io_tonemap_scale(int width, int height, const float *rgb, const io_tonemap *desc,
@@ -50,9 +75,12 @@ double io_tonemap_scale(int width, int height, const float *rgb, const io_tonema
     }
     double scale = 1.0;
     if (n > 0) {
-        qsort(lum, (size_t)n, sizeof lum[0], compare_doubles);
-        scale = IO_AUTO_MID_GREY / lum[(n - 1) / 2];
-        *white = fmax(1.0, scale * lum[(long)floor(IO_AUTO_WHITE_PERCENTILE * (double)(n - 1))]);
+        /* The white percentile first: the median is then among the values below it. */
+        long top = (long)floor(IO_AUTO_WHITE_PERCENTILE * (double)(n - 1)), mid = (n - 1) / 2;
+        select_kth(lum, n, top);
+        select_kth(lum, top + 1, mid);
+        scale = IO_AUTO_MID_GREY / lum[mid];
+        *white = fmax(1.0, scale * lum[top]);
     }
     free(lum);
     return scale;

@@ -162,6 +162,47 @@ static void test_png(const char *path)
     CHECK(io_tonemap_scale(W, H, grey, &tm, &white) == 2.0 && isinf(white));
 }
 
+static int compare_doubles(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Auto exposure against the order statistics of the sorted luminances, on images of many sizes
+ * with black pixels, NaN and runs of equal values (which a selection must step over). */
+static void test_auto_exposure(void)
+{
+    enum { MAX = 1200 };
+    static float rgb[MAX * 3];
+    static double lum[MAX];
+    uint32_t state = 12345u;
+    io_tonemap a = {.auto_exposure = true};
+    for (int w = 1; w <= MAX; w += w < 40 ? 1 : 97) {
+        int n = 0;
+        for (int k = 0; k < w; k++) {
+            state = state * 1664525u + 1013904223u;
+            uint32_t r = state >> 8;
+            /* a quarter black, an eighth NaN, the rest from 16 levels (ties) or continuous */
+            float v = r % 4 == 0 ? 0.0f : r % 8 == 1 ? NAN
+                      : r % 3 == 0 ? (float)(r % 16) + 1.0f : (float)(r % 100003) / 977.0f + 0.01f;
+            for (int c = 0; c < 3; c++)
+                rgb[3 * k + c] = v * (float)(c + 1);
+            double y = 0.2126 * rgb[3 * k] + 0.7152 * rgb[3 * k + 1] + 0.0722 * rgb[3 * k + 2];
+            if (y > 0.0 && isfinite(y))
+                lum[n++] = y;
+        }
+        double white, scale = io_tonemap_scale(w, 1, rgb, &a, &white);
+        if (n == 0) {
+            CHECK(scale == 1.0 && isinf(white));
+            continue;
+        }
+        qsort(lum, (size_t)n, sizeof lum[0], compare_doubles);
+        double expect = IO_AUTO_MID_GREY / lum[(n - 1) / 2];
+        CHECK(scale == expect);
+        CHECK(white == fmax(1.0, expect * lum[(long)floor(IO_AUTO_WHITE_PERCENTILE * (n - 1))]));
+    }
+}
+
 int main(int argc, char **argv)
 {
     const char *dir = argc > 1 ? argv[1] : ".";
@@ -174,6 +215,7 @@ int main(int argc, char **argv)
     test_pfm(pfm, rgb);
     test_exr(exr, rgb);
     test_png(png);
+    test_auto_exposure();
     cx_diag d = {0};
     CHECK(io_write_pfm("/nonexistent-dir/x.pfm", W, H, rgb, &d) == CX_RUNTIME);
     return check_finish();
