@@ -11,11 +11,13 @@
 
 #include "trace/trace_internal.h"
 
-/* A beam travelling inside: its polygon (in trace_scratch.vtx) lies on `face`. */
+/* A beam travelling inside: its polygon lies on `face`; its cross-section, counter-clockwise
+ * in the basis (e1, e2) of the plane perpendicular to dir (e1 × e2 = dir), is the `count`
+ * points at trace_scratch.pts[pt_count] when it is traced (propagate). */
 typedef struct inner_beam {
     int face, hits;
-    int vfirst, vcount;
-    vec3 dir;
+    int count;
+    vec3 dir, e1, e2;
     vec3 s_axis; /* perpendicular to dir, of any length (fresnel_split) */
     double flux;
     optics_stokes pol; /* normalised, S0 = 1, in the frame (s_axis, dir × s_axis, dir) */
@@ -252,9 +254,40 @@ static long *reflection_cut(const trace_tracer *tr, int k, double flux_r)
                                    : NULL;
 }
 
-/* The reflected part of a piece (its polygon at vtx[first]) goes on, unless cut. */
+/* The cross-section of the beam that piece pc (in the basis e1, e2 of beam b) reflects into,
+ * written at pts[pt_count], in the mirror images of that basis: with R the mirror in face g,
+ * e1' = R e2 and e2' = R e1 make a basis for R d with e1' × e2' = R d, and a point X of g
+ * (n·X = offset) has X·R e = (R X)·e = X·e − 2 offset (n·e). So the new coordinates are the
+ * old ones swapped and shifted, and no point has to be lifted into space and projected back.
+ * The swap turns the polygon clockwise: it is reversed, which moves each edge label to the
+ * other end of its edge (as beam_cross_section). */
+static bool mirror_cross_section(trace_tracer *tr, const inner_beam *b, const trace_piece *pc,
+                                 inner_beam *rb)
+{
+    trace_scratch *s = tr->s;
+    if (!trace_grow((void **)&s->pts, &s->pt_capacity, (long)s->pt_count + pc->count,
+                    sizeof *s->pts))
+        return trace_out_of_memory(tr);
+    vec3 n = tr->poly->face_planes[pc->face].normal;
+    double twice = 2.0 * s->plane_d[pc->face];
+    double shift_x = twice * vec3_dot(n, b->e2), shift_y = twice * vec3_dot(n, b->e1);
+    const trace_pt2 *v = s->pts + pc->first;
+    trace_pt2 *out = s->pts + s->pt_count;
+    int m = pc->count;
+    for (int k = 0; k < m; k++) {
+        const trace_pt2 *p = &v[m - 1 - k];
+        out[k] = (trace_pt2){p->y - shift_x, p->x - shift_y, p->path,
+                             (k < m - 1 ? p - 1 : v + m - 1)->label};
+    }
+    rb->e1 = reflect_dir(b->e2, n);
+    rb->e2 = reflect_dir(b->e1, n);
+    rb->count = m;
+    return true;
+}
+
+/* The reflected part of a piece goes on, unless cut. */
 static void reflect_on(trace_tracer *tr, const inner_beam *b, const trace_piece *pc,
-                       const split *sp, int first)
+                       const split *sp)
 {
     int k = b->hits + 1;
     if (!(sp->flux_r > 0.0))
@@ -267,13 +300,12 @@ static void reflect_on(trace_tracer *tr, const inner_beam *b, const trace_piece 
         vec3 ng = tr->poly->face_planes[pc->face].normal;
         inner_beam rb = {.face = pc->face,
                          .hits = k,
-                         .vfirst = first,
-                         .vcount = pc->count,
                          .dir = reflect_dir(b->dir, ng),
                          .s_axis = sp->s_axis,
                          .flux = sp->flux_r,
                          .pol = sp->pol_r};
-        propagate(tr, &rb);
+        if (mirror_cross_section(tr, b, pc, &rb))
+            propagate(tr, &rb);
     }
 }
 
@@ -287,8 +319,7 @@ static double piece_mean_path(const trace_tracer *tr, const trace_piece *pc)
 }
 
 /* One piece on face g: Fresnel split, the exit beam, and the reflected beam traced on. */
-static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *pc, double flux,
-                     vec3 e1, vec3 e2)
+static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *pc, double flux)
 {
     int k = b->hits + 1; /* this interaction's event index */
     long *counter = too_small(tr, flux) ? &tr->st->cut_by_flux
@@ -300,11 +331,10 @@ static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *p
     }
     vec3 ng = tr->poly->face_planes[pc->face].normal;
     split sp = fresnel_split(tr, flux, b->pol, b->s_axis, b->dir, ng, tr->n_in, 1.0);
-    /* The piece is lifted onto the face only for a part that goes on. */
+    /* The piece is lifted onto the face only for the exit beam. */
     bool emit = !sp.tir && !too_small(tr, sp.flux_t);
-    bool reflect = !reflection_cut(tr, k, sp.flux_r);
     int first = tr->s->vtx_count;
-    if ((emit || reflect) && !lift_piece(tr, pc, e1, e2, b->dir, &first))
+    if (emit && !lift_piece(tr, pc, b->e1, b->e2, b->dir, &first))
         return;
     if (!sp.tir) {
         tr->s->path[k] = (trace_event){pc->face, 'T'};
@@ -315,19 +345,16 @@ static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *p
                       refract_dir(b->dir, vec3_neg(ng), tr->n_in, sp.cos_t), sp.flux_t, sp.pol_t,
                       piece_mean_path(tr, pc), k + 1);
     }
-    if (tr->status == CX_OK)
-        reflect_on(tr, b, pc, &sp, first);
     tr->s->vtx_count = first;
+    if (tr->status == CX_OK)
+        reflect_on(tr, b, pc, &sp);
 }
 
 /* The beam polygon in cross-section coordinates, reversed so it runs counter-clockwise
  * (seen along −d its face is seen from inside). Reversing moves each edge label to the
  * other end of its edge. */
-static void beam_cross_section(trace_tracer *tr, const inner_beam *b, vec3 e1, vec3 e2,
-                               trace_pt2 *out)
+static void beam_cross_section(const trace_vtx *v, int m, vec3 e1, vec3 e2, trace_pt2 *out)
 {
-    const trace_vtx *v = tr->s->vtx + b->vfirst;
-    int m = b->vcount;
     for (int k = 0; k < m; k++) {
         const trace_vtx *p = &v[m - 1 - k];
         out[k] = (trace_pt2){vec3_dot(p->p, e1), vec3_dot(p->p, e2), p->path,
@@ -442,7 +469,7 @@ static level make_level(const trace_tracer *tr, const inner_beam *b, vec3 e1, ve
                    .e1 = e1,
                    .e2 = e2,
                    .p_first = p_first,
-                   .m = b->vcount,
+                   .m = b->count,
                    .area = area,
                    .whole = whole,
                    .start = {tr->s->plane_d[b->face] * inv_nfd, vec3_dot(nf, e1) * inv_nfd,
@@ -604,21 +631,22 @@ static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int ste
 static int walk_start(trace_tracer *tr, int f, vec3 d, int steps)
 {
     trace_scratch *s = tr->s;
+    const int k = TRACE_START_BINS;
     vec3 n = tr->poly->face_planes[f].normal, t1 = {0, 0, 0}, t2 = t1;
-    double a = 0.0, b = 0.0;
-    int bin = 0;
+    int ia = 0, ib = 0, bin = 0;
     if (s->start_bins > 1) {
-        const int k = TRACE_START_BINS;
         cross_section_basis(n, &t1, &t2);
-        int ia = (int)((vec3_dot(d, t1) + 1.0) * 0.5 * k),
-            ib = (int)((vec3_dot(d, t2) + 1.0) * 0.5 * k);
+        ia = (int)((vec3_dot(d, t1) + 1.0) * 0.5 * k);
+        ib = (int)((vec3_dot(d, t2) + 1.0) * 0.5 * k);
         ia = ia < 0 ? 0 : ia >= k ? k - 1 : ia;
         ib = ib < 0 ? 0 : ib >= k ? k - 1 : ib;
         bin = ia * k + ib;
-        a = (ia + 0.5) * 2.0 / k - 1.0, b = (ib + 0.5) * 2.0 / k - 1.0;
     }
     int32_t *o = &s->walk_starts[(long)f * s->start_bins + bin];
     if (*o == TRACE_START_UNKNOWN) {
+        /* the bin's centre direction (the inward normal with one bin) */
+        double a = s->start_bins > 1 ? (ia + 0.5) * 2.0 / k - 1.0 : 0.0;
+        double b = s->start_bins > 1 ? (ib + 0.5) * 2.0 / k - 1.0 : 0.0;
         double r2 = a * a + b * b, keep = r2 > 0.98 ? sqrt(0.98 / r2) : 1.0;
         a *= keep, b *= keep;
         vec3 dir = vec3_scale(n, -sqrt(1.0 - a * a - b * b));
@@ -662,11 +690,15 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     int first_piece = s->piece_count;
     const trace_pt2 *p = s->pts + lv->p_first;
     bounds2(p, lv->m, lv->lo, lv->hi);
-    vec3 c = {0, 0, 0};
-    const trace_vtx *v = s->vtx + lv->b->vfirst;
+    /* The centroid of the polygon on its face: the mean of the cross-section lifted there. */
+    double cx = 0.0, cy = 0.0;
     for (int i = 0; i < lv->m; i++)
-        c = vec3_add(c, v[i].p);
-    c = vec3_scale(c, 1.0 / lv->m);
+        cx += p[i].x, cy += p[i].y;
+    cx /= lv->m, cy /= lv->m;
+    vec3 c = vec3_madd(vec3_madd(vec3_scale(lv->b->dir, lv->start[0] - cx * lv->start[1] -
+                                                            cy * lv->start[2]),
+                                 lv->e1, cx),
+                       lv->e2, cy);
     int faces = tr->poly->face_count;
     int steps = 64 + 4 * (int)sqrt((double)faces);
     int seed =
@@ -702,21 +734,18 @@ static void propagate(trace_tracer *tr, const inner_beam *b)
         cut(tr, b->flux, &tr->st->cut_by_budget);
         return;
     }
-    if (!reserve_level(tr, b->vcount))
+    if (!reserve_level(tr, b->count))
         return;
     int pt_base = s->pt_count, piece_base = s->piece_count;
-    vec3 e1, e2;
-    cross_section_basis(b->dir, &e1, &e2);
-    tr->e1 = e1, tr->e2 = e2;
+    tr->e1 = b->e1, tr->e2 = b->e2;
     tr->s->stamp_now++; /* new marks for the projected vertices and the flood fill */
-    beam_cross_section(tr, b, e1, e2, s->pts + pt_base);
-    s->pt_count += b->vcount;
+    s->pt_count += b->count;
     /* Without absorption the integral is the area, as for the pieces (piece_integrals). */
-    double area = trace_polygon_area(s->pts + pt_base, b->vcount);
+    double area = trace_polygon_area(s->pts + pt_base, b->count);
     double whole = tr->kappa > 0.0
-                       ? trace_polygon_transmitted(s->pts + pt_base, b->vcount, tr->kappa, NULL)
+                       ? trace_polygon_transmitted(s->pts + pt_base, b->count, tr->kappa, NULL)
                        : area;
-    level lv = make_level(tr, b, e1, e2, pt_base, area, whole);
+    level lv = make_level(tr, b, b->e1, b->e2, pt_base, area, whole);
     int count = cut_pieces(tr, &lv);
     /* Shares of the parent's flux: exact coverage gives covered == whole; rounding (or a
      * coverage gap) is resolved towards handing on no more than the parent had. */
@@ -729,7 +758,7 @@ static void propagate(trace_tracer *tr, const inner_beam *b)
         if (pc.sliver)
             cut(tr, out, &tr->st->cut_by_sliver);
         else
-            hit_face(tr, b, &pc, out, e1, e2);
+            hit_face(tr, b, &pc, out);
     }
     trace_sum_add(&tr->cutoff, b->flux - handed);
     tr->st->uncovered_flux += b->flux - handed;
@@ -776,15 +805,21 @@ void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux)
         return;
     tr->s->path[0] = (trace_event){f, 'T'};
     inner_beam b = {.face = f,
-                    .vfirst = first,
-                    .vcount = k,
+                    .count = k,
                     .dir = refract_dir(light, nf, 1.0 / tr->n_in, sp.cos_t),
                     .s_axis = sp.s_axis,
                     .flux = sp.flux_t,
                     .pol = sp.pol_t};
-    if (too_small(tr, sp.flux_t))
+    trace_scratch *s = tr->s;
+    if (too_small(tr, sp.flux_t)) {
         cut(tr, sp.flux_t, &tr->st->cut_by_flux);
-    else
+    } else if (trace_grow((void **)&s->pts, &s->pt_capacity, (long)s->pt_count + k,
+                          sizeof *s->pts)) {
+        cross_section_basis(b.dir, &b.e1, &b.e2);
+        beam_cross_section(s->vtx + first, k, b.e1, b.e2, s->pts + s->pt_count);
         propagate(tr, &b);
-    tr->s->vtx_count = first;
+    } else {
+        trace_out_of_memory(tr);
+    }
+    s->vtx_count = first;
 }
