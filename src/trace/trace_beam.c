@@ -13,10 +13,12 @@
 
 /* A beam travelling inside: its polygon lies on `face`; its cross-section, counter-clockwise
  * in the basis (e1, e2) of the plane perpendicular to dir (e1 × e2 = dir), is the `count`
- * points at trace_scratch.pts[pt_count] when it is traced (propagate). */
+ * points at trace_scratch.pts[pt_count] when it is traced (propagate), with that polygon's
+ * area and its ∫ attenuation (`whole`, the area when nothing absorbs). */
 typedef struct inner_beam {
     int face, hits;
     int count;
+    double area, whole;
     vec3 dir, e1, e2;
     vec3 s_axis; /* perpendicular to dir, of any length (fresnel_split) */
     double flux;
@@ -282,6 +284,8 @@ static bool mirror_cross_section(trace_tracer *tr, const inner_beam *b, const tr
     rb->e1 = reflect_dir(b->e2, n);
     rb->e2 = reflect_dir(b->e1, n);
     rb->count = m;
+    rb->area = pc->area; /* a mirror image: the same polygon, the same path lengths */
+    rb->whole = pc->post;
     return true;
 }
 
@@ -548,8 +552,11 @@ static int add_piece(trace_tracer *tr, level *lv, int g)
     if (!(area > 0.0))
         return 0;
     trace_piece *pc = &s->pieces[s->piece_count++];
-    *pc = (trace_piece){
-        .face = g, .first = s->pt_count, .count = n, .sliver = area <= 1e-15 * lv->area};
+    *pc = (trace_piece){.face = g,
+                        .first = s->pt_count,
+                        .count = n,
+                        .area = area,
+                        .sliver = area <= 1e-15 * lv->area};
     s->pt_count += n;
     piece_integrals(tr, lv, pc, area);
     lv->covered += pc->pre;
@@ -740,12 +747,8 @@ static void propagate(trace_tracer *tr, const inner_beam *b)
     tr->e1 = b->e1, tr->e2 = b->e2;
     tr->s->stamp_now++; /* new marks for the projected vertices and the flood fill */
     s->pt_count += b->count;
-    /* Without absorption the integral is the area, as for the pieces (piece_integrals). */
-    double area = trace_polygon_area(s->pts + pt_base, b->count);
-    double whole = tr->kappa > 0.0
-                       ? trace_polygon_transmitted(s->pts + pt_base, b->count, tr->kappa, NULL)
-                       : area;
-    level lv = make_level(tr, b, b->e1, b->e2, pt_base, area, whole);
+    double whole = b->whole;
+    level lv = make_level(tr, b, b->e1, b->e2, pt_base, b->area, whole);
     int count = cut_pieces(tr, &lv);
     /* Shares of the parent's flux: exact coverage gives covered == whole; rounding (or a
      * coverage gap) is resolved towards handing on no more than the parent had. */
@@ -816,7 +819,11 @@ void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux)
     } else if (trace_grow((void **)&s->pts, &s->pt_capacity, (long)s->pt_count + k,
                           sizeof *s->pts)) {
         cross_section_basis(b.dir, &b.e1, &b.e2);
-        beam_cross_section(s->vtx + first, k, b.e1, b.e2, s->pts + s->pt_count);
+        trace_pt2 *p = s->pts + s->pt_count;
+        beam_cross_section(s->vtx + first, k, b.e1, b.e2, p);
+        /* Without absorption the integral is the area, as for the pieces (piece_integrals). */
+        b.area = trace_polygon_area(p, k);
+        b.whole = tr->kappa > 0.0 ? trace_polygon_transmitted(p, k, tr->kappa, NULL) : b.area;
         propagate(tr, &b);
     } else {
         trace_out_of_memory(tr);

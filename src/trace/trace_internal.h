@@ -107,6 +107,7 @@ typedef struct trace_piece {
     int first, count; /* in trace_scratch.pts */
     double pre;       /* ∫ attenuation at the start of the segment over the cross-section */
     double post;      /* the same at its end, on the target face */
+    double area;      /* of its cross-section */
     double mean_path; /* area-weighted mean path length at the end; NAN until needed */
     double lift[3];   /* distance along the beam to the face's plane: [0] + x [1] + y [2] */
     bool sliver;      /* too thin to carry on: its flux is counted as cut off */
