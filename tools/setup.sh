@@ -16,7 +16,7 @@ cd "$(dirname "$0")/.."
 packages=(
     # build
     gcc g++ pkg-config meson ninja-build glslang-tools
-    libvulkan-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
+    libvulkan-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libpng-dev
     # run: the lavapipe CPU Vulkan device and the validation layer
     mesa-vulkan-drivers vulkan-validationlayers libvulkan1
     # test: the libFuzzer runtime comes with clang's compiler-rt

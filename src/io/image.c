@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <stb/stb_image_write.h>
+#include <png.h>
 
 static double luminance(const float *c)
 {
@@ -25,6 +25,35 @@ double io_srgb_encode(double v)
     if (v >= 1.0)
         return 1.0;
     return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1.0 / 2.4) - 0.055;
+}
+
+static unsigned char direct_code(double v)
+{
+    return (unsigned char)lround(255.0 * io_srgb_encode(v));
+}
+
+/* Each step starts from the inverse transfer function at the code's lower rounding edge and
+ * is moved by single ulps to where the code (as direct_code rounds it) actually changes. */
+void io_srgb_steps_init(io_srgb_steps *steps)
+{
+    for (int k = 1; k <= 255; k++) {
+        double c = (k - 0.5) / 255.0;
+        double v = c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+        for (int i = 0; i < 64 && direct_code(v) >= k; i++)
+            v = nextafter(v, 0.0);
+        for (int i = 0; i < 64 && direct_code(v) < k; i++)
+            v = nextafter(v, 2.0);
+        steps->at[k - 1] = v;
+    }
+}
+
+unsigned char io_srgb_code(const io_srgb_steps *steps, double linear)
+{
+    int code = 0; /* the number of steps at or below linear, by halving */
+    for (int half = 128; half > 0; half >>= 1)
+        if (code + half <= 255 && linear >= steps->at[code + half - 1])
+            code += half;
+    return (unsigned char)code;
 }
 
 /* Moves the k-th smallest of v[0..n) to v[k], the smaller ones before it and the larger after
@@ -94,6 +123,53 @@ static double rolloff_gain(double l, double white)
     return (1.0 + l / (white * white)) / (1.0 + l);
 }
 
+/* libpng reports an error by a long jump back into write_png_rows, which names the file. */
+static void png_failed(png_structp png, png_const_charp message)
+{
+    (void)message;
+    png_longjmp(png, 1);
+}
+
+static void png_warned(png_structp png, png_const_charp message)
+{
+    (void)png, (void)message;
+}
+
+/* 8-bit RGB rows, top first, through libpng and zlib (its default level). Rows are not
+ * filtered: the renders are mostly black or flat, where the adaptive filters made bigger files
+ * (the default render: 17 kB against 20 kB) and took twice as long. */
+static cx_status write_png_rows(const char *path, int width, int height,
+                                const unsigned char *bytes, cx_diag *d)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f)
+        return diag_fail(d, CX_RUNTIME, "%s: cannot create: %s", path, strerror(errno));
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, png_failed, png_warned);
+    png_infop info = png ? png_create_info_struct(png) : NULL;
+    if (!info) {
+        png_destroy_write_struct(&png, NULL);
+        fclose(f);
+        return diag_fail(d, CX_RUNTIME, "%s: out of memory", path);
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        fclose(f);
+        return diag_fail(d, CX_RUNTIME, "%s: cannot write the PNG", path);
+    }
+    png_init_io(png, f);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    for (int y = 0; y < height; y++)
+        png_write_row(png, bytes + (size_t)3 * (size_t)width * (size_t)y);
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    if (fclose(f) != 0)
+        return diag_fail(d, CX_RUNTIME, "%s: cannot write the PNG: %s", path, strerror(errno));
+    return CX_OK;
+}
+
 cx_status io_write_png(const char *path, int width, int height, const float *rgb,
                        const io_tonemap *desc, cx_diag *d)
 {
@@ -103,18 +179,18 @@ cx_status io_write_png(const char *path, int width, int height, const float *rgb
         return diag_fail(d, CX_RUNTIME, "%s: out of memory", path);
     double white;
     double scale = io_tonemap_scale(width, height, rgb, desc, &white);
+    io_srgb_steps steps;
+    io_srgb_steps_init(&steps);
     for (long k = 0; k < pixels; k++) {
         float px[3] = {finite_or_zero(rgb[3 * k]), finite_or_zero(rgb[3 * k + 1]),
                        finite_or_zero(rgb[3 * k + 2])};
         double gain = scale * rolloff_gain(scale * luminance(px), white);
         for (int c = 0; c < 3; c++)
-            bytes[3 * k + c] = (unsigned char)lround(255.0 * io_srgb_encode(px[c] * gain));
+            bytes[3 * k + c] = io_srgb_code(&steps, px[c] * gain);
     }
-    int ok = stbi_write_png(path, width, height, 3, bytes, 3 * width);
+    cx_status s = write_png_rows(path, width, height, bytes, d);
     free(bytes);
-    if (!ok)
-        return diag_fail(d, CX_RUNTIME, "%s: cannot write the PNG", path);
-    return CX_OK;
+    return s;
 }
 
 /* ---- little-endian output ------------------------------------------------------------- */

@@ -36,6 +36,15 @@ double io_tonemap_scale(int width, int height, const float *rgb, const io_tonema
 /* sRGB transfer function (IEC 61966-2-1) of a linear value, clamped to [0, 1]. */
 double io_srgb_encode(double linear);
 
+/* The 8-bit code lround(255 io_srgb_encode(v)) found among the 255 linear values where it
+ * steps up (io_srgb_steps_init, about a thousand power functions once per image), so a PNG
+ * costs no power function per channel. */
+typedef struct io_srgb_steps {
+    double at[255]; /* at[k]: the least linear value whose code is k + 1 */
+} io_srgb_steps;
+void io_srgb_steps_init(io_srgb_steps *steps);
+unsigned char io_srgb_code(const io_srgb_steps *steps, double linear);
+
 cx_status io_write_png(const char *path, int width, int height, const float *rgb,
                        const io_tonemap *desc, cx_diag *d);
 cx_status io_write_pfm(const char *path, int width, int height, const float *rgb, cx_diag *d);

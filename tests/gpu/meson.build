@@ -26,7 +26,7 @@ test('extent_quantile',
 test('image_io',
   executable('test_image', 'test_image.c',
     include_directories : test_inc,
-    dependencies : [io_dep, m_dep]),
+    dependencies : [io_dep, stb_dep, m_dep]),
   args : [meson.current_build_dir()], suite : 'unit')
 
 # The render command on the shipped models: energy, outputs, bad sizes.

@@ -203,6 +203,32 @@ static void test_auto_exposure(void)
     }
 }
 
+/* The step table gives the code that rounding the transfer function gives, exactly: at every
+ * step, one ulp either side of it, and at random values over [-0.1, 1.1]. */
+static void test_srgb_codes(void)
+{
+    io_srgb_steps steps;
+    io_srgb_steps_init(&steps);
+    int wrong = 0;
+    for (int k = 0; k < 255; k++) {
+        double at = steps.at[k];
+        CHECK(k == 0 || at > steps.at[k - 1]);
+        double probes[3] = {nextafter(at, 0.0), at, nextafter(at, 2.0)};
+        for (int i = 0; i < 3; i++)
+            wrong += io_srgb_code(&steps, probes[i]) !=
+                     (unsigned char)lround(255.0 * io_srgb_encode(probes[i]));
+        CHECK(io_srgb_code(&steps, at) == k + 1 && io_srgb_code(&steps, probes[0]) == k);
+    }
+    uint32_t state = 7u;
+    for (int i = 0; i < 200000; i++) {
+        state = state * 1664525u + 1013904223u;
+        double v = -0.1 + 1.2 * (double)state / 4294967296.0;
+        wrong += io_srgb_code(&steps, v) != (unsigned char)lround(255.0 * io_srgb_encode(v));
+    }
+    CHECK(wrong == 0);
+    CHECK(io_srgb_code(&steps, 0.0) == 0 && io_srgb_code(&steps, 1.0) == 255);
+}
+
 int main(int argc, char **argv)
 {
     const char *dir = argc > 1 ? argv[1] : ".";
@@ -216,6 +242,7 @@ int main(int argc, char **argv)
     test_exr(exr, rgb);
     test_png(png);
     test_auto_exposure();
+    test_srgb_codes();
     cx_diag d = {0};
     CHECK(io_write_pfm("/nonexistent-dir/x.pfm", W, H, rgb, &d) == CX_RUNTIME);
     return check_finish();
