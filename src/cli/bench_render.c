@@ -1,7 +1,8 @@
 /* caustics bench render [SCENE]: median GPU time per frame of every integration mode at the
  * paper's 528×491 (Fig. 13), the fill-rate floor (the same analytic hulls with a constant
- * fragment shader), their ratio from alternating frames, and a light-moving frame (trace +
- * upload + GPU + read-back). Timings are printed, never asserted. */
+ * fragment shader), their ratio from alternating frames, and the light-moving frame (trace +
+ * upload + GPU) with the image kept on the device, as the viewer has it, and read back, as a
+ * headless render has it. Timings are printed, never asserted. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -197,15 +198,17 @@ static cx_status bench_ratio(const bench_opts *o, bench_state *b, cx_diag *d)
     return s;
 }
 
-/* The light turns by a small angle each frame: everything is redone, trace included. */
+/* The light turns by a small angle each frame: everything is redone, trace included. Frames
+ * alternate between the two ends a frame can have: the image kept on the device, where the
+ * viewer draws it (gpu_render_plane), and read back to memory, as a headless render does. */
 static cx_status bench_moving_light(const bench_opts *o, bench_state *b, cx_diag *d)
 {
     bench_case c = cases[0];
     gpu_frame_desc f = frame_desc(b, &c);
     vec3 dir0 = b->scene.light_count ? b->scene.lights[0].direction : vec3_make(0, -1, 0);
-    double *total = calloc((size_t)o->frames, sizeof *total);
+    double *total = calloc(2 * (size_t)o->frames, sizeof *total), *kept = total + o->frames;
     cx_status s = total ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
-    for (int k = 0; s == CX_OK && k < o->frames; k++) {
+    for (int k = 0; s == CX_OK && k < 2 * o->frames; k++) {
         double a = 0.01 * (k + 1), t0 = now_ms();
         vec3 dir = vec3_make(dir0.x * cos(a) - dir0.z * sin(a), dir0.y,
                              dir0.x * sin(a) + dir0.z * cos(a));
@@ -214,12 +217,16 @@ static cx_status bench_moving_light(const bench_opts *o, bench_state *b, cx_diag
         if (s == CX_OK)
             s = retrace(b, c.wavelengths, d);
         if (s == CX_OK)
-            s = gpu_render_frame(&b->renderer, &f, NULL, &st, d);
-        total[k] = now_ms() - t0;
+            s = k % 2 ? gpu_render_frame(&b->renderer, &f, NULL, &st, d)
+                      : gpu_render_plane(&b->renderer, &f, &st, d);
+        (k % 2 ? total : kept)[k / 2] = now_ms() - t0;
     }
-    if (s == CX_OK)
+    if (s == CX_OK) {
+        printf("%-11s N=%-3d light moving: trace+upload+gpu, image kept (viewer) %9.3f ms\n",
+               "analytic", b->samples.count, median(kept, o->frames));
         printf("%-11s N=%-3d light moving: trace+upload+gpu+readback %9.3f ms\n", "analytic",
                b->samples.count, median(total, o->frames));
+    }
     free(total);
     return s;
 }
@@ -232,8 +239,8 @@ int cli_bench_render(int argc, char **argv)
                "Median GPU ms per frame (GPU timestamps) at 528x491 by default, direct light "
                "off;\n"
                "then analytic N=3 over the fill floor from alternating frames (the median of\n"
-               "the pairs' ratios), and the light-moving frame (trace + upload + GPU +\n"
-               "read-back).\n"
+               "the pairs' ratios), and the light-moving frame (trace + upload + GPU), with\n"
+               "the image kept on the device (as the viewer) and read back (as render).\n"
                "  --single-sample      one point per pixel instead of 4 (the viewer's preview\n"
                "                       while the light moves: --single-sample --width 256\n"
                "                       --height 256)\n%s",

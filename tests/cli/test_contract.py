@@ -64,7 +64,9 @@ for cmd in ("info", "trace", "render", "bench"):
 rc, out, err = run("bench", "render", valid, "--single-sample", "--width", "64", "--height", "64",
                    "--frames", "1")
 check(rc == 0 and "1 point per pixel" in out and "fill floor" in out and
-      re.search(r"over the fill floor, frames alternating: \d+\.\d\dx", out),
+      re.search(r"over the fill floor, frames alternating: \d+\.\d\dx", out) and
+      re.search(r"light moving: trace\+upload\+gpu, image kept \(viewer\) +\d+\.\d+ ms", out) and
+      re.search(r"light moving: trace\+upload\+gpu\+readback +\d+\.\d+ ms", out),
       f"bench render --single-sample: exit {rc}, {out[:200]} {err[:200]}")
 
 # No Vulkan driver at all (the loader is pointed at none): exit 1, one line saying how to
