@@ -603,11 +603,13 @@ static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int ste
         double best_s;
         if (den > 0.0) {
             /* How far the ray's point x = c + d num / den on g's plane lies beyond edge j,
-             * times den: no division on the walk's chain of dependent steps. */
+             * times den: (den c + num d) · out_j − den offset_j, no division on the walk's
+             * chain of dependent steps and one dot product per edge. */
             double num = tr->s->plane_d[g] - vec3_dot(n, c);
+            vec3 q = vec3_madd(vec3_scale(c, den), d, num);
             best_s = tol * den;
             for (int j = 0; j < k; j++) {
-                double s = (vec3_dot(c, outs[j]) - offsets[j]) * den + num * vec3_dot(d, outs[j]);
+                double s = vec3_dot(q, outs[j]) - offsets[j] * den;
                 if (s > best_s)
                     best_s = s, best = j;
             }
