@@ -143,9 +143,8 @@ static optics_stokes diagonal_apply(diagonal_terms t, optics_stokes in)
 void optics_fresnel_stokes(const optics_fresnel *f, optics_stokes in, optics_stokes *reflected,
                            optics_stokes *transmitted)
 {
-    if (f->tir) { /* |r_s| = |r_p| = 1: a pure retarder, nothing transmitted (the same terms) */
-        const double *v = in.s, c = f->cos_ret, s = f->sin_ret;
-        *reflected = (optics_stokes){{v[0], v[1], c * v[2] + s * v[3], -s * v[2] + c * v[3]}};
+    if (f->tir) { /* |r_s| = |r_p| = 1: diagonal's terms without its square root; no T */
+        *reflected = diagonal_apply((diagonal_terms){1.0, 0.0, f->cos_ret, f->sin_ret}, in);
         *transmitted = (optics_stokes){{0.0, 0.0, 0.0, 0.0}};
         return;
     }
