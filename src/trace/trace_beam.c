@@ -463,10 +463,10 @@ typedef struct level {
     double start[3]; /* distance along d to the start face's plane: [0] − x [1] − y [2] */
 } level;
 
-/* The level of beam b, cut in the cross-section basis (e1, e2); its polygon is at pts[p_first]. */
-static level make_level(const trace_tracer *tr, const inner_beam *b, vec3 e1, vec3 e2,
-                        int p_first, double area, double whole)
+/* The level of beam b, cut in its cross-section basis; its polygon is at pts[p_first]. */
+static level make_level(const trace_tracer *tr, const inner_beam *b, int p_first)
 {
+    vec3 e1 = b->e1, e2 = b->e2;
     vec3 nf = tr->poly->face_planes[b->face].normal;
     double inv_nfd = 1.0 / vec3_dot(nf, b->dir);
     return (level){.b = b,
@@ -474,8 +474,8 @@ static level make_level(const trace_tracer *tr, const inner_beam *b, vec3 e1, ve
                    .e2 = e2,
                    .p_first = p_first,
                    .m = b->count,
-                   .area = area,
-                   .whole = whole,
+                   .area = b->area,
+                   .whole = b->whole,
                    .start = {tr->s->plane_d[b->face] * inv_nfd, vec3_dot(nf, e1) * inv_nfd,
                              vec3_dot(nf, e2) * inv_nfd}};
 }
@@ -749,12 +749,11 @@ static void propagate(trace_tracer *tr, const inner_beam *b)
     tr->e1 = b->e1, tr->e2 = b->e2;
     tr->s->stamp_now++; /* new marks for the projected vertices and the flood fill */
     s->pt_count += b->count;
-    double whole = b->whole;
-    level lv = make_level(tr, b, b->e1, b->e2, pt_base, b->area, whole);
+    level lv = make_level(tr, b, pt_base);
     int count = cut_pieces(tr, &lv);
     /* Shares of the parent's flux: exact coverage gives covered == whole; rounding (or a
      * coverage gap) is resolved towards handing on no more than the parent had. */
-    double denom = fmax(lv.covered, whole), handed = 0.0;
+    double denom = fmax(lv.covered, b->whole), handed = 0.0;
     for (int i = 0; i < count && denom > 0.0; i++) {
         trace_piece pc = s->pieces[piece_base + i];
         double in = b->flux * (pc.pre / denom), out = b->flux * (pc.post / denom);
