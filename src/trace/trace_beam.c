@@ -414,9 +414,10 @@ static int project_face(trace_tracer *tr, int g, double lo[2], double hi[2])
 }
 
 /* Clips the beam's cross-section P (count m, at pts[p_first]) by face g's projection;
- * returns the piece's vertex count, written at pts[pt_count] (0: no overlap). */
+ * returns the piece's vertex count, written at pts[pt_count] (0: no overlap), and in *whole
+ * whether the piece is P itself, copied: no edge of the face cut it. */
 static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, const double lo[2],
-                        const double hi[2])
+                        const double hi[2], bool *whole)
 {
     trace_scratch *s = tr->s;
     double flo[2], fhi[2];
@@ -431,6 +432,7 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
     double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
     double hx = 0.5 * (hi[0] - lo[0]), hy = 0.5 * (hi[1] - lo[1]);
     const double *f = s->face_xy;
+    *whole = false;
     for (int j = 0; j < k && n > 0; j++) {
         const double *p0 = f + 2 * j, *p1 = p0 + 2;
         /* A line with the beam's whole bounding box on its inner side keeps the polygon (what
@@ -447,6 +449,13 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
         a = c;
         c = spare;
         spare = (trace_pt2 *)a;
+    }
+    /* Uncut, a reflected beam's P is a piece, cleaned when it was cut (an entering beam's,
+     * a face's outline seen along the beam, is cleaned below like any cut piece). */
+    if (a == s->pts + p_first && event > 1) {
+        memcpy(s->pts + s->pt_count, a, sizeof *a * (size_t)m);
+        *whole = true;
+        return m;
     }
     n = trace_polygon_clean(a, n, tol, s->pts + s->pt_count);
     return n < 3 ? 0 : n;
@@ -545,10 +554,12 @@ static bool front_candidate(const trace_tracer *tr, const level *lv, int g)
 static int add_piece(trace_tracer *tr, level *lv, int g)
 {
     trace_scratch *s = tr->s;
-    int n = clip_by_face(tr, lv->p_first, lv->m, g, lv->b->hits + 1, lv->lo, lv->hi);
+    bool whole;
+    int n = clip_by_face(tr, lv->p_first, lv->m, g, lv->b->hits + 1, lv->lo, lv->hi, &whole);
     if (n == 0)
         return 0;
-    double area = trace_polygon_area(s->pts + s->pt_count, n);
+    /* A whole beam's piece has its area: the share it takes is then exactly all. */
+    double area = whole ? lv->area : trace_polygon_area(s->pts + s->pt_count, n);
     if (!(area > 0.0))
         return 0;
     trace_piece *pc = &s->pieces[s->piece_count++];
