@@ -461,13 +461,12 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
     return n < 3 ? 0 : n;
 }
 
-/* The geometry shared by the pieces of one beam. */
+/* The geometry shared by the pieces of one beam, besides the beam's own (its basis, count,
+ * area and ∫ attenuation). */
 typedef struct level {
     const inner_beam *b;
-    vec3 e1, e2;
-    int p_first, m; /* the beam's cross-section in pts */
-    double lo[2], hi[2], area;
-    double whole;    /* ∫ attenuation over the beam's cross-section */
+    int p_first; /* the beam's cross-section in pts */
+    double lo[2], hi[2];
     double covered;  /* Σ of the pieces' pre integrals */
     double start[3]; /* distance along d to the start face's plane: [0] − x [1] − y [2] */
 } level;
@@ -475,30 +474,24 @@ typedef struct level {
 /* The level of beam b, cut in its cross-section basis; its polygon is at pts[p_first]. */
 static level make_level(const trace_tracer *tr, const inner_beam *b, int p_first)
 {
-    vec3 e1 = b->e1, e2 = b->e2;
     vec3 nf = tr->poly->face_planes[b->face].normal;
     double inv_nfd = 1.0 / vec3_dot(nf, b->dir);
     return (level){.b = b,
-                   .e1 = e1,
-                   .e2 = e2,
                    .p_first = p_first,
-                   .m = b->count,
-                   .area = b->area,
-                   .whole = b->whole,
-                   .start = {tr->s->plane_d[b->face] * inv_nfd, vec3_dot(nf, e1) * inv_nfd,
-                             vec3_dot(nf, e2) * inv_nfd}};
+                   .start = {tr->s->plane_d[b->face] * inv_nfd, vec3_dot(nf, b->e1) * inv_nfd,
+                             vec3_dot(nf, b->e2) * inv_nfd}};
 }
 
 /* Distance along d from face f's plane to face g's plane at each piece vertex, added to
  * the path lengths; then the attenuation integrals before and after the segment. */
-static void piece_integrals(trace_tracer *tr, const level *lv, trace_piece *pc, double area)
+static void piece_integrals(trace_tracer *tr, const level *lv, trace_piece *pc)
 {
     trace_scratch *s = tr->s;
     vec3 ng = tr->poly->face_planes[pc->face].normal;
     double inv_ngd = 1.0 / vec3_dot(ng, lv->b->dir);
     pc->lift[0] = s->plane_d[pc->face] * inv_ngd;
-    pc->lift[1] = -vec3_dot(ng, lv->e1) * inv_ngd;
-    pc->lift[2] = -vec3_dot(ng, lv->e2) * inv_ngd;
+    pc->lift[1] = -vec3_dot(ng, lv->b->e1) * inv_ngd;
+    pc->lift[2] = -vec3_dot(ng, lv->b->e2) * inv_ngd;
     /* The distance is affine across the cross-section: t0 + x tx + y ty. */
     double t0 = pc->lift[0] - lv->start[0];
     double tx = lv->start[1] + pc->lift[1];
@@ -507,7 +500,7 @@ static void piece_integrals(trace_tracer *tr, const level *lv, trace_piece *pc, 
     /* Without absorption both integrals are the area: one fan sum less, and post == pre
      * exactly, so no flux is booked as absorbed. */
     bool clear = !(tr->kappa > 0.0);
-    pc->pre = clear ? area : trace_polygon_transmitted(p, pc->count, tr->kappa, NULL);
+    pc->pre = clear ? pc->area : trace_polygon_transmitted(p, pc->count, tr->kappa, NULL);
     for (int i = 0; i < pc->count; i++) {
         double t = t0 + p[i].x * tx + p[i].y * ty;
         p[i].path += t > 0.0 ? t : 0.0;
@@ -544,7 +537,7 @@ static bool front_candidate(const trace_tracer *tr, const level *lv, int g)
     const trace_scratch *s = tr->s;
     if (g == lv->b->face || !(vec3_dot(tr->poly->face_planes[g].normal, lv->b->dir) > 0.0))
         return false;
-    double cx = vec3_dot(s->face_centre[g], lv->e1), cy = vec3_dot(s->face_centre[g], lv->e2);
+    double cx = vec3_dot(s->face_centre[g], lv->b->e1), cy = vec3_dot(s->face_centre[g], lv->b->e2);
     double r = s->face_radius[g];
     return !(cx + r <= lv->lo[0] || cx - r >= lv->hi[0] || cy + r <= lv->lo[1] ||
              cy - r >= lv->hi[1]);
@@ -555,11 +548,11 @@ static int add_piece(trace_tracer *tr, level *lv, int g)
 {
     trace_scratch *s = tr->s;
     bool whole;
-    int n = clip_by_face(tr, lv->p_first, lv->m, g, lv->b->hits + 1, lv->lo, lv->hi, &whole);
+    int n = clip_by_face(tr, lv->p_first, lv->b->count, g, lv->b->hits + 1, lv->lo, lv->hi, &whole);
     if (n == 0)
         return 0;
     /* A whole beam's piece has its area: the share it takes is then exactly all. */
-    double area = whole ? lv->area : trace_polygon_area(s->pts + s->pt_count, n);
+    double area = whole ? lv->b->area : trace_polygon_area(s->pts + s->pt_count, n);
     if (!(area > 0.0))
         return 0;
     trace_piece *pc = &s->pieces[s->piece_count++];
@@ -567,9 +560,9 @@ static int add_piece(trace_tracer *tr, level *lv, int g)
                         .first = s->pt_count,
                         .count = n,
                         .area = area,
-                        .sliver = area <= 1e-15 * lv->area};
+                        .sliver = area <= 1e-15 * lv->b->area};
     s->pt_count += n;
-    piece_integrals(tr, lv, pc, area);
+    piece_integrals(tr, lv, pc);
     lv->covered += pc->pre;
     return n;
 }
@@ -709,16 +702,17 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     trace_scratch *s = tr->s;
     int first_piece = s->piece_count;
     const trace_pt2 *p = s->pts + lv->p_first;
-    bounds2(p, lv->m, lv->lo, lv->hi);
+    int m = lv->b->count;
+    bounds2(p, m, lv->lo, lv->hi);
     /* The centroid of the polygon on its face: the mean of the cross-section lifted there. */
     double cx = 0.0, cy = 0.0;
-    for (int i = 0; i < lv->m; i++)
+    for (int i = 0; i < m; i++)
         cx += p[i].x, cy += p[i].y;
-    cx /= lv->m, cy /= lv->m;
-    vec3 c = vec3_madd(vec3_madd(vec3_scale(lv->b->dir, lv->start[0] - cx * lv->start[1] -
-                                                            cy * lv->start[2]),
-                                 lv->e1, cx),
-                       lv->e2, cy);
+    cx /= m, cy /= m;
+    vec3 c = vec3_madd(
+        vec3_madd(vec3_scale(lv->b->dir, lv->start[0] - cx * lv->start[1] - cy * lv->start[2]),
+                  lv->b->e1, cx),
+        lv->b->e2, cy);
     int faces = tr->poly->face_count;
     int steps = 64 + 4 * (int)sqrt((double)faces);
     int seed =
@@ -732,7 +726,7 @@ static int cut_pieces(trace_tracer *tr, level *lv)
      * gaps are cracks: faces stored in float coordinates are planar to ~1e-8 of the object's
      * size only, and a beam cut at one face can overhang the next by that much; the full
      * scan would not cover it either. Its flux is counted (uncovered_flux). */
-    if (!(lv->covered >= (1.0 - 1e-6) * lv->whole)) {
+    if (!(lv->covered >= (1.0 - 1e-6) * lv->b->whole)) {
         if (s->piece_count > first_piece)
             s->pt_count = s->pieces[first_piece].first;
         s->piece_count = first_piece;
