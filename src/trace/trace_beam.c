@@ -14,11 +14,13 @@
 /* A beam travelling inside: its polygon lies on `face`; its cross-section, counter-clockwise
  * in the basis (e1, e2) of the plane perpendicular to dir (e1 × e2 = dir), is the `count`
  * points at trace_scratch.pts[pt_count] when it is traced (propagate), with that polygon's
- * area and its ∫ attenuation (`whole`, the area when nothing absorbs). */
+ * area, its ∫ attenuation (`whole`, the area when nothing absorbs) and the path length
+ * travelled inside up to `face` across it. */
 typedef struct inner_beam {
     int face, hits;
     int count;
     double area, whole;
+    trace_affine path;
     vec3 dir, e1, e2;
     vec3 s_axis; /* perpendicular to dir, of any length (fresnel_split) */
     double flux;
@@ -242,7 +244,7 @@ static bool lift_piece(trace_tracer *tr, const trace_piece *pc, vec3 e1, vec3 e2
     const trace_pt2 *w = s->pts + pc->first;
     trace_vtx *out = s->vtx + s->vtx_count;
     for (int i = 0; i < pc->count; i++)
-        out[i] = (trace_vtx){vec3_madd(vec3_madd(o, u, w[i].x), v, w[i].y), w[i].path, w[i].label};
+        out[i] = (trace_vtx){vec3_madd(vec3_madd(o, u, w[i].x), v, w[i].y), w[i].label};
     s->vtx_count += pc->count;
     return true;
 }
@@ -262,7 +264,8 @@ static long *reflection_cut(const trace_tracer *tr, int k, double flux_r)
  * (n·X = offset) has X·R e = (R X)·e = X·e − 2 offset (n·e). So the new coordinates are the
  * old ones swapped and shifted, and no point has to be lifted into space and projected back.
  * The swap turns the polygon clockwise: it is reversed, which moves each edge label to the
- * other end of its edge (as beam_cross_section). */
+ * other end of its edge (as beam_cross_section). The path length, c + gx x + gy y in the old
+ * coordinates, becomes an affine function of the new ones the same way. */
 static bool mirror_cross_section(trace_tracer *tr, const inner_beam *b, const trace_piece *pc,
                                  inner_beam *rb)
 {
@@ -278,9 +281,11 @@ static bool mirror_cross_section(trace_tracer *tr, const inner_beam *b, const tr
     int m = pc->count;
     for (int k = 0; k < m; k++) {
         const trace_pt2 *p = &v[m - 1 - k];
-        out[k] = (trace_pt2){p->y - shift_x, p->x - shift_y, p->path,
+        out[k] = (trace_pt2){p->y - shift_x, p->x - shift_y,
                              (k < m - 1 ? p - 1 : v + m - 1)->label};
     }
+    trace_affine l = pc->path;
+    rb->path = (trace_affine){l.c + l.gx * shift_y + l.gy * shift_x, l.gy, l.gx};
     rb->e1 = reflect_dir(b->e2, n);
     rb->e2 = reflect_dir(b->e1, n);
     rb->count = m;
@@ -318,7 +323,7 @@ static double piece_mean_path(const trace_tracer *tr, const trace_piece *pc)
 {
     double mean = pc->mean_path;
     if (isnan(mean))
-        trace_polygon_transmitted(tr->s->pts + pc->first, pc->count, 0.0, &mean);
+        trace_polygon_transmitted(tr->s->pts + pc->first, pc->count, 0.0, pc->path, &mean);
     return mean;
 }
 
@@ -361,7 +366,7 @@ static void beam_cross_section(const trace_vtx *v, int m, vec3 e1, vec3 e2, trac
 {
     for (int k = 0; k < m; k++) {
         const trace_vtx *p = &v[m - 1 - k];
-        out[k] = (trace_pt2){vec3_dot(p->p, e1), vec3_dot(p->p, e2), p->path,
+        out[k] = (trace_pt2){vec3_dot(p->p, e1), vec3_dot(p->p, e2),
                              (k < m - 1 ? p - 1 : v + m - 1)->label};
     }
 }
@@ -415,7 +420,7 @@ static int project_face(trace_tracer *tr, int g, double lo[2], double hi[2])
 
 /* Clips the beam's cross-section P (count m, at pts[p_first]) by face g's projection;
  * returns the piece's vertex count, written at pts[pt_count] (0: no overlap), and in *whole
- * whether the piece is P itself, copied: no edge of the face cut it. */
+ * whether the piece is P itself, not written: no edge of the face cut it. */
 static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, const double lo[2],
                         const double hi[2], bool *whole)
 {
@@ -450,10 +455,9 @@ static int clip_by_face(trace_tracer *tr, int p_first, int m, int g, int event, 
         c = spare;
         spare = (trace_pt2 *)a;
     }
-    /* Uncut, a reflected beam's P is a piece, cleaned when it was cut (an entering beam's,
+    /* Uncut, a reflected beam's P is the piece, cleaned when it was cut (an entering beam's,
      * a face's outline seen along the beam, is cleaned below like any cut piece). */
     if (a == s->pts + p_first && event > 1) {
-        memcpy(s->pts + s->pt_count, a, sizeof *a * (size_t)m);
         *whole = true;
         return m;
     }
@@ -482,8 +486,8 @@ static level make_level(const trace_tracer *tr, const inner_beam *b, int p_first
                              vec3_dot(nf, b->e2) * inv_nfd}};
 }
 
-/* Distance along d from face f's plane to face g's plane at each piece vertex, added to
- * the path lengths; then the attenuation integrals before and after the segment. */
+/* Distance along d from face f's plane to face g's plane across the piece, added to the
+ * path length; then the attenuation integrals before and after the segment. */
 static void piece_integrals(trace_tracer *tr, const level *lv, trace_piece *pc)
 {
     trace_scratch *s = tr->s;
@@ -496,18 +500,17 @@ static void piece_integrals(trace_tracer *tr, const level *lv, trace_piece *pc)
     double t0 = pc->lift[0] - lv->start[0];
     double tx = lv->start[1] + pc->lift[1];
     double ty = lv->start[2] + pc->lift[2];
-    trace_pt2 *p = s->pts + pc->first;
+    const trace_pt2 *p = s->pts + pc->first;
+    trace_affine start = lv->b->path;
+    pc->path = (trace_affine){start.c + t0, start.gx + tx, start.gy + ty};
     /* Without absorption both integrals are the area: one fan sum less, and post == pre
      * exactly, so no flux is booked as absorbed. */
     bool clear = !(tr->kappa > 0.0);
-    pc->pre = clear ? pc->area : trace_polygon_transmitted(p, pc->count, tr->kappa, NULL);
-    for (int i = 0; i < pc->count; i++) {
-        double t = t0 + p[i].x * tx + p[i].y * ty;
-        p[i].path += t > 0.0 ? t : 0.0;
-    }
+    pc->pre = clear ? pc->area : trace_polygon_transmitted(p, pc->count, tr->kappa, start, NULL);
     /* A clear caster needs the mean path only where the piece leaves (piece_mean_path). */
     pc->mean_path = NAN;
-    pc->post = clear ? pc->pre : trace_polygon_transmitted(p, pc->count, tr->kappa, &pc->mean_path);
+    pc->post = clear ? pc->pre
+                     : trace_polygon_transmitted(p, pc->count, tr->kappa, pc->path, &pc->mean_path);
 }
 
 static bool reserve_level(trace_tracer *tr, int m)
@@ -551,17 +554,20 @@ static int add_piece(trace_tracer *tr, level *lv, int g)
     int n = clip_by_face(tr, lv->p_first, lv->b->count, g, lv->b->hits + 1, lv->lo, lv->hi, &whole);
     if (n == 0)
         return 0;
-    /* A whole beam's piece has its area: the share it takes is then exactly all. */
-    double area = whole ? lv->b->area : trace_polygon_area(s->pts + s->pt_count, n);
+    /* A whole beam's piece is its polygon, with its area: the share it takes is then exactly
+     * all. */
+    int first = whole ? lv->p_first : s->pt_count;
+    double area = whole ? lv->b->area : trace_polygon_area(s->pts + first, n);
     if (!(area > 0.0))
         return 0;
     trace_piece *pc = &s->pieces[s->piece_count++];
     *pc = (trace_piece){.face = g,
-                        .first = s->pt_count,
+                        .first = first,
                         .count = n,
                         .area = area,
                         .sliver = area <= 1e-15 * lv->b->area};
-    s->pt_count += n;
+    if (!whole)
+        s->pt_count += n;
     piece_integrals(tr, lv, pc);
     lv->covered += pc->pre;
     return n;
@@ -683,7 +689,7 @@ static void flood_pieces(trace_tracer *tr, level *lv, int seed)
     s->stamp[seed] = s->stamp_now;
     while (head < tail) {
         int g = s->queue[head++], n = add_piece(tr, lv, g);
-        const trace_pt2 *pc = s->pts + s->pt_count - n;
+        const trace_pt2 *pc = n > 0 ? s->pts + s->pieces[s->piece_count - 1].first : NULL;
         for (int i = 0; i < n; i++) {
             if ((pc[i].label >> 16) != event)
                 continue;
@@ -700,7 +706,7 @@ static void flood_pieces(trace_tracer *tr, level *lv, int seed)
 static int cut_pieces(trace_tracer *tr, level *lv)
 {
     trace_scratch *s = tr->s;
-    int first_piece = s->piece_count;
+    int first_piece = s->piece_count, first_pt = s->pt_count;
     const trace_pt2 *p = s->pts + lv->p_first;
     int m = lv->b->count;
     bounds2(p, m, lv->lo, lv->hi);
@@ -727,8 +733,7 @@ static int cut_pieces(trace_tracer *tr, level *lv)
      * size only, and a beam cut at one face can overhang the next by that much; the full
      * scan would not cover it either. Its flux is counted (uncovered_flux). */
     if (!(lv->covered >= (1.0 - 1e-6) * lv->b->whole)) {
-        if (s->piece_count > first_piece)
-            s->pt_count = s->pieces[first_piece].first;
+        s->pt_count = first_pt;
         s->piece_count = first_piece;
         lv->covered = 0.0;
         tr->st->flood_fallbacks++;
@@ -787,7 +792,7 @@ static bool push_face_polygon(trace_tracer *tr, int f, int *first)
     *first = s->vtx_count;
     for (int j = 0; j < k; j++)
         s->vtx[s->vtx_count++] =
-            (trace_vtx){s->local[p->face_vertices[p->face_first[f] + j]], 0.0, TRACE_LABEL(0, j)};
+            (trace_vtx){s->local[p->face_vertices[p->face_first[f] + j]], TRACE_LABEL(0, j)};
     return true;
 }
 
@@ -829,7 +834,8 @@ void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux)
         beam_cross_section(s->vtx + first, k, b.e1, b.e2, p);
         /* Without absorption the integral is the area, as for the pieces (piece_integrals). */
         b.area = trace_polygon_area(p, k);
-        b.whole = tr->kappa > 0.0 ? trace_polygon_transmitted(p, k, tr->kappa, NULL) : b.area;
+        b.whole = tr->kappa > 0.0 ? trace_polygon_transmitted(p, k, tr->kappa, b.path, NULL)
+                                  : b.area;
         propagate(tr, &b);
     } else {
         trace_out_of_memory(tr);

@@ -11,8 +11,7 @@ static double side_of(double ax, double ay, double dx, double dy, const trace_pt
 
 static trace_pt2 lerp_pt(const trace_pt2 *p, const trace_pt2 *q, double t, int32_t label)
 {
-    return (trace_pt2){p->x + (q->x - p->x) * t, p->y + (q->y - p->y) * t,
-                       p->path + (q->path - p->path) * t, label};
+    return (trace_pt2){p->x + (q->x - p->x) * t, p->y + (q->y - p->y) * t, label};
 }
 
 /* Sutherland–Hodgman against one line. Each output vertex keeps the label of the edge that
@@ -20,8 +19,7 @@ static trace_pt2 lerp_pt(const trace_pt2 *p, const trace_pt2 *q, double t, int32
  * Points within tol of the line count as inside, so a line through an existing edge (faces
  * whose pulled-back constraints coincide, like the parallel faces of a box) leaves that edge
  * and its label alone instead of letting rounding pick one; the pieces may then overlap by
- * that much, which the caller's flux normalisation absorbs. Path lengths are interpolated
- * linearly, which is exact because they are affine. Returns the vertex count of the result, or
+ * that much, which the caller's flux normalisation absorbs. Returns the vertex count of the result, or
  * -1 when every vertex is inside: out is not written then, the input is the result. */
 int trace_clip_halfplane(const trace_pt2 *in, int n, double ax, double ay, double bx, double by,
                          int32_t label, double tol, trace_pt2 *out)
@@ -134,19 +132,23 @@ double trace_exp_mean_triangle(double f0, double f1, double f2)
 }
 
 /* Fan triangulation; a convex polygon's fan triangles all have the same orientation. */
-double trace_polygon_transmitted(const trace_pt2 *p, int n, double kappa, double *mean_path)
+double trace_polygon_transmitted(const trace_pt2 *p, int n, double kappa, trace_affine path,
+                                 double *mean_path)
 {
     double total = 0.0, area = 0.0, moment = 0.0;
+    double l0 = n > 0 ? trace_affine_at(path, p[0].x, p[0].y) : 0.0;
+    double l1 = n > 1 ? trace_affine_at(path, p[1].x, p[1].y) : 0.0;
     for (int i = 1; i + 1 < n; i++) {
+        double l2 = trace_affine_at(path, p[i + 1].x, p[i + 1].y);
         double a = 0.5 * fabs((p[i].x - p[0].x) * (p[i + 1].y - p[0].y) -
                               (p[i + 1].x - p[0].x) * (p[i].y - p[0].y));
         area += a;
-        moment += a * (p[0].path + p[i].path + p[i + 1].path); /* three times the moment */
-        total += kappa > 0.0 ? a * trace_exp_mean_triangle(-kappa * p[0].path, -kappa * p[i].path,
-                                                           -kappa * p[i + 1].path)
+        moment += a * (l0 + l1 + l2); /* three times the moment */
+        total += kappa > 0.0 ? a * trace_exp_mean_triangle(-kappa * l0, -kappa * l1, -kappa * l2)
                              : a;
+        l1 = l2;
     }
     if (mean_path)
-        *mean_path = area > 0.0 ? moment / (3.0 * area) : (n > 0 ? p[0].path : 0.0);
+        *mean_path = area > 0.0 ? moment / (3.0 * area) : l0;
     return total;
 }

@@ -24,19 +24,28 @@
 #define TRACE_START_BINS 4
 #define TRACE_START_BIN_FACES 65536
 
-/* A vertex of a beam polygon in cross-section coordinates, with the geometric path length
- * travelled inside at that point (affine across a parallel beam) and the label of the edge
- * that starts at this vertex. */
+/* A vertex of a beam polygon in cross-section coordinates, with the label of the edge that
+ * starts at this vertex. */
 typedef struct trace_pt2 {
     double x, y;
-    double path;
     int32_t label;
 } trace_pt2;
+
+/* An affine function of the cross-section coordinates, c + gx x + gy y: the geometric path
+ * length travelled inside is one across a parallel beam, so a beam carries it as three
+ * numbers instead of a value per vertex. */
+typedef struct trace_affine {
+    double c, gx, gy;
+} trace_affine;
+
+static inline double trace_affine_at(trace_affine a, double x, double y)
+{
+    return a.c + a.gx * x + a.gy * y;
+}
 
 /* A vertex of a beam polygon in space (caster-local coordinates). */
 typedef struct trace_vtx {
     vec3 p;
-    double path;
     int32_t label;
 } trace_vtx;
 
@@ -82,9 +91,10 @@ int trace_clip_halfplane(const trace_pt2 *in, int n, double ax, double ay, doubl
 int trace_polygon_clean(const trace_pt2 *in, int n, double tol, trace_pt2 *out);
 /* Signed area (counter-clockwise positive). */
 double trace_polygon_area(const trace_pt2 *p, int n);
-/* ∫ exp(−kappa · path) dA over the polygon, exact for path affine across it (kappa ≥ 0);
+/* ∫ exp(−kappa · path) dA over the polygon, path being the affine function `path` (kappa ≥ 0);
  * kappa = 0 gives the area. Also the area-weighted mean of path in *mean_path when not NULL. */
-double trace_polygon_transmitted(const trace_pt2 *p, int n, double kappa, double *mean_path);
+double trace_polygon_transmitted(const trace_pt2 *p, int n, double kappa, trace_affine path,
+                                 double *mean_path);
 /* ∫_T exp(f) dA / area(T) for f affine on a triangle with vertex values f0, f1, f2: twice the
  * second divided difference of exp, with a series where the values are close. */
 double trace_exp_mean_triangle(double f0, double f1, double f2);
@@ -108,6 +118,7 @@ typedef struct trace_piece {
     double pre;       /* ∫ attenuation at the start of the segment over the cross-section */
     double post;      /* the same at its end, on the target face */
     double area;      /* of its cross-section */
+    trace_affine path; /* path length at the end, on the target face */
     double mean_path; /* area-weighted mean path length at the end; NAN until needed */
     double lift[3];   /* distance along the beam to the face's plane: [0] + x [1] + y [2] */
     bool sliver;      /* too thin to carry on: its flux is counted as cut off */

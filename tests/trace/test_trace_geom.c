@@ -49,7 +49,7 @@ static void exp_integral(void)
 
 static void clipping(void)
 {
-    trace_pt2 sq[4] = {{0, 0, 0, 10}, {1, 0, 1, 11}, {1, 1, 2, 12}, {0, 1, 1, 13}}, out[8];
+    trace_pt2 sq[4] = {{0, 0, 10}, {1, 0, 11}, {1, 1, 12}, {0, 1, 13}}, out[8];
     /* keep x ≤ 0.25: the line x = 0.25 directed upwards (its left side is x < 0.25) */
     int n = trace_clip_halfplane(sq, 4, 0.25, 0, 0.25, 1, 99, 0.0, out);
     CHECK(n == 4);
@@ -58,15 +58,25 @@ static void clipping(void)
     for (int i = 0; i < n; i++)
         labels |= 1 << (out[i].label == 99 ? 0 : out[i].label - 9);
     CHECK(labels == (1 | 2 | 8 | 16)); /* 99; 10 and 12 cut short; 13; edge 11 is gone */
-    /* path is affine: ∫ path over the piece / area = path at the centroid (x = 0.125, y = 0.5) */
+    /* ∫ path over the piece / area = path at its centroid (x = 0.125, y = 0.5) */
     double mean;
-    trace_polygon_transmitted(out, n, 0.0, &mean);
-    CHECK_NEAR(mean, 0.125 + 0.5 + 0.5 * 0.0, 1e-14);
+    trace_affine path = {0.5, 1.0, 2.0};
+    trace_polygon_transmitted(out, n, 0.0, path, &mean);
+    CHECK_NEAR(mean, 0.5 + 0.125 + 2.0 * 0.5, 1e-14);
+    /* ∫ exp(−kappa path) over the piece [0, 0.25] × [0, 1] against a midpoint sum */
+    double kappa = 0.7, sum = 0.0;
+    int steps = 400;
+    for (int i = 0; i < steps; i++)
+        for (int j = 0; j < steps; j++) {
+            double x = 0.25 * (i + 0.5) / steps, y = (j + 0.5) / steps;
+            sum += exp(-kappa * trace_affine_at(path, x, y)) * (0.25 / steps) * (1.0 / steps);
+        }
+    CHECK_REL(trace_polygon_transmitted(out, n, kappa, path, NULL), sum, 1e-5);
     /* a line missing the polygon keeps or removes it whole */
     CHECK(trace_clip_halfplane(sq, 4, 2, 1, 2, 0, 7, 0.0, out) == 0);
     CHECK(trace_clip_halfplane(sq, 4, 2, 0, 2, 1, 7, 0.0, out) == -1); /* all inside */
     /* cleaning drops zero-length edges and keeps the labels of the real ones */
-    trace_pt2 dup[5] = {{0, 0, 0, 1}, {1, 0, 0, 2}, {1, 0, 0, 3}, {1, 1, 0, 4}, {0, 1, 0, 5}};
+    trace_pt2 dup[5] = {{0, 0, 1}, {1, 0, 2}, {1, 0, 3}, {1, 1, 4}, {0, 1, 5}};
     trace_pt2 copy[5];
     CHECK(trace_polygon_clean(dup, 5, 1e-12, copy) == 4); /* into another buffer */
     CHECK(copy[1].label == 3 && copy[0].label == 1 && dup[1].label == 2);

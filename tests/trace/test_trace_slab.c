@@ -82,6 +82,26 @@ static void oblique(void)
     desc.polarization_off = true;
     run(&f, &desc, &r);
     double t_off = flux_through(&r, bottom) / r.stats.incident_flux;
+    /* Light that leaves through the bottom after 2j reflections at the bottom and top only has
+     * crossed the slab (thickness 1) 2j + 1 times at the refraction angle: its mean path is
+     * (2j + 1) / cos θt. (Those that also met the far side faces are left out.) */
+    int top = fixture_face_towards(&p, vec3_make(0, 1, 0));
+    double sin_t = c / n, cos_t = sqrt(1.0 - sin_t * sin_t);
+    int checked = 0;
+    for (int i = 0; i < r.beam_count; i++) {
+        const trace_beam *b = &r.beams[i];
+        bool slab_only = true;
+        for (int e = 0; e < b->event_count; e++) {
+            int face = r.events[b->event_first + e].face;
+            slab_only = slab_only && (face == top || face == bottom);
+        }
+        const trace_event *last = &r.events[b->event_first + b->event_count - 1];
+        if (!slab_only || last->face != bottom || last->kind != 'T' || b->event_count > 8)
+            continue;
+        CHECK_REL(b->optical_path, (b->event_count - 1) / cos_t, 1e-9);
+        checked++;
+    }
+    CHECK(checked == 4); /* T T, T R R T, T R R R R T, T R R R R R R T */
     double rs, rp;
     textbook_fresnel(c, n, &rs, &rp);
     double want_on = 0.5 * ((1 - rs) / (1 + rs) + (1 - rp) / (1 + rp));
