@@ -307,12 +307,14 @@ static void reflect_on(trace_tracer *tr, const inner_beam *b, const trace_piece 
     } else {
         tr->s->path[k] = (trace_event){pc->face, 'R'};
         vec3 ng = tr->poly->face_planes[pc->face].normal;
-        inner_beam rb = {.face = pc->face,
-                         .hits = k,
-                         .dir = reflect_dir(b->dir, ng),
-                         .s_axis = sp->s_axis,
-                         .flux = sp->flux_r,
-                         .pol = sp->pol_r};
+        /* Set field by field: mirror_cross_section sets the rest, and nothing is zeroed first. */
+        inner_beam rb;
+        rb.face = pc->face;
+        rb.hits = k;
+        rb.dir = reflect_dir(b->dir, ng);
+        rb.s_axis = sp->s_axis;
+        rb.flux = sp->flux_r;
+        rb.pol = sp->pol_r;
         if (mirror_cross_section(tr, b, pc, &rb))
             propagate(tr, &rb);
     }
@@ -560,12 +562,13 @@ static int add_piece(trace_tracer *tr, level *lv, int g)
     double area = whole ? lv->b->area : trace_polygon_area(s->pts + first, n);
     if (!(area > 0.0))
         return 0;
+    /* Field by field: piece_integrals sets the rest. */
     trace_piece *pc = &s->pieces[s->piece_count++];
-    *pc = (trace_piece){.face = g,
-                        .first = first,
-                        .count = n,
-                        .area = area,
-                        .sliver = area <= 1e-15 * lv->b->area};
+    pc->face = g;
+    pc->first = first;
+    pc->count = n;
+    pc->area = area;
+    pc->sliver = area <= 1e-15 * lv->b->area;
     if (!whole)
         s->pt_count += n;
     piece_integrals(tr, lv, pc);
@@ -765,14 +768,16 @@ static void propagate(trace_tracer *tr, const inner_beam *b)
      * coverage gap) is resolved towards handing on no more than the parent had. */
     double denom = fmax(lv.covered, b->whole), handed = 0.0;
     for (int i = 0; i < count && denom > 0.0; i++) {
-        trace_piece pc = s->pieces[piece_base + i];
-        double in = b->flux * (pc.pre / denom), out = b->flux * (pc.post / denom);
+        /* hit_face reads the piece only before it traces the reflected beam, whose levels
+         * may move the piece stack. */
+        const trace_piece *pc = &s->pieces[piece_base + i];
+        double in = b->flux * (pc->pre / denom), out = b->flux * (pc->post / denom);
         handed += in;
         trace_sum_add(&tr->absorbed, in - out);
-        if (pc.sliver)
+        if (pc->sliver)
             cut(tr, out, &tr->st->cut_by_sliver);
         else
-            hit_face(tr, b, &pc, out);
+            hit_face(tr, b, pc, out);
     }
     trace_sum_add(&tr->cutoff, b->flux - handed);
     tr->st->uncovered_flux += b->flux - handed;
