@@ -249,6 +249,13 @@ static bool setup_caster(trace_tracer *tr, int c)
         return trace_out_of_memory(tr);
     for (long i = 0; i < (long)p->face_count * s->start_bins; i++)
         s->walk_starts[i] = TRACE_START_UNKNOWN; /* found when first needed (trace_beam.c) */
+    if (!s->seed_keys) {
+        s->seed_keys = malloc(TRACE_SEED_SLOTS * sizeof *s->seed_keys);
+        s->seed_faces = malloc(TRACE_SEED_SLOTS * sizeof *s->seed_faces);
+        if (!s->seed_keys || !s->seed_faces)
+            return trace_out_of_memory(tr);
+    }
+    memset(s->seed_keys, 0, TRACE_SEED_SLOTS * sizeof *s->seed_keys);
     return build_neighbours(tr);
 }
 

@@ -21,6 +21,7 @@ typedef struct inner_beam {
     int count;
     double area, whole;
     trace_affine path;
+    uint64_t key; /* hash of the path so far (path_key) */
     vec3 dir, e1, e2;
     vec3 s_axis; /* perpendicular to dir, of any length (fresnel_split) */
     double flux;
@@ -39,6 +40,14 @@ typedef struct split {
 static void propagate(trace_tracer *tr, const inner_beam *b);
 
 /* ---- small geometry ------------------------------------------------------------------ */
+
+/* The hash of a path inside, extended by the face of its next event (FNV-1a over the faces:
+ * inside, every event but the first is a reflection). Never 0, the seed cache's empty key. */
+static uint64_t path_key(uint64_t key, int face)
+{
+    key = (key ^ (uint32_t)face) * 1099511628211ull;
+    return key ? key : 1;
+}
 
 /* An orthonormal basis (e1, e2) of the plane perpendicular to the unit vector d, with
  * e1 × e2 = d: the branchless construction of Duff et al., "Building an Orthonormal Basis,
@@ -82,21 +91,23 @@ static optics_stokes normalized_stokes(optics_stokes v)
     return (optics_stokes){{1.0, v.s[1] * inv, v.s[2] * inv, v.s[3] * inv}};
 }
 
-/* Splits flux at an interface with unit normal `normal` (either side), travelling along d.
- * The Stokes vector is first turned into the interface's frame s = normal × d; at normal
- * incidence every frame is one, so the beam's own is kept (no 0/0). */
-static split fresnel_split(const trace_tracer *tr, double flux, optics_stokes pol, vec3 s_axis,
-                           vec3 d, vec3 normal, double n1, double n2)
+/* Splits flux at an interface with unit normal `normal` (either side), travelling along d,
+ * into *out (every field set). The Stokes vector is first turned into the interface's frame
+ * s = normal × d; at normal incidence every frame is one, so the beam's own is kept (no 0/0). */
+static void fresnel_split(const trace_tracer *tr, double flux, optics_stokes pol, vec3 s_axis,
+                          vec3 d, vec3 normal, double n1, double n2, split *out)
 {
     double cos_i = fabs(vec3_dot(normal, d));
     optics_fresnel f = optics_fresnel_dielectric(cos_i, n1, n2);
-    split out = {.tir = f.tir, .cos_t = f.cos_t, .s_axis = s_axis};
+    out->tir = f.tir;
+    out->cos_t = f.cos_t;
+    out->s_axis = s_axis;
     if (!tr->polarized) {
         double r = f.tir ? 1.0 : 0.5 * (f.r_s + f.r_p);
-        out.flux_r = flux * r;
-        out.flux_t = f.tir ? 0.0 : flux - out.flux_r;
-        out.pol_r = out.pol_t = optics_stokes_unpolarized(1.0);
-        return out;
+        out->flux_r = flux * r;
+        out->flux_t = f.tir ? 0.0 : flux - out->flux_r;
+        out->pol_r = out->pol_t = optics_stokes_unpolarized(1.0);
+        return;
     }
     /* The s axes are not normalised: the turn depends only on the angle between them, and
      * every s axis is perpendicular to the direction it goes with. */
@@ -104,16 +115,15 @@ static split fresnel_split(const trace_tracer *tr, double flux, optics_stokes po
     if (vec3_dot(s_new, s_new) > 1e-18) {
         pol =
             trace_stokes_turn(pol, vec3_dot(s_new, s_axis), vec3_dot(s_new, vec3_cross(d, s_axis)));
-        out.s_axis = s_new;
+        out->s_axis = s_new;
     }
     optics_stokes sr, st;
     optics_fresnel_stokes(&f, pol, &sr, &st);
     double r = f.tir ? 1.0 : sr.s[0] > 0.0 ? (sr.s[0] < 1.0 ? sr.s[0] : 1.0) : 0.0;
-    out.flux_r = flux * r;
-    out.flux_t = f.tir ? 0.0 : flux - out.flux_r;
-    out.pol_r = normalized_stokes(sr);
-    out.pol_t = normalized_stokes(st);
-    return out;
+    out->flux_r = flux * r;
+    out->flux_t = f.tir ? 0.0 : flux - out->flux_r;
+    out->pol_r = normalized_stokes(sr);
+    out->pol_t = normalized_stokes(st);
 }
 
 /* ---- exit beams ----------------------------------------------------------------------- */
@@ -311,6 +321,7 @@ static void reflect_on(trace_tracer *tr, const inner_beam *b, const trace_piece 
         inner_beam rb;
         rb.face = pc->face;
         rb.hits = k;
+        rb.key = path_key(b->key, pc->face);
         rb.dir = reflect_dir(b->dir, ng);
         rb.s_axis = sp->s_axis;
         rb.flux = sp->flux_r;
@@ -341,7 +352,8 @@ static void hit_face(trace_tracer *tr, const inner_beam *b, const trace_piece *p
         return;
     }
     vec3 ng = tr->poly->face_planes[pc->face].normal;
-    split sp = fresnel_split(tr, flux, b->pol, b->s_axis, b->dir, ng, tr->n_in, 1.0);
+    split sp;
+    fresnel_split(tr, flux, b->pol, b->s_axis, b->dir, ng, tr->n_in, 1.0, &sp);
     /* The piece is lifted onto the face only for the exit beam. */
     bool emit = !sp.tir && !too_small(tr, sp.flux_t);
     int first = tr->s->vtx_count;
@@ -724,10 +736,18 @@ static int cut_pieces(trace_tracer *tr, level *lv)
         lv->b->e2, cy);
     int faces = tr->poly->face_count;
     int steps = 64 + 4 * (int)sqrt((double)faces);
-    int seed =
-        exit_face_walk(tr, c, lv->b->dir, walk_start(tr, lv->b->face, lv->b->dir, steps), steps);
+    /* The walk starts where the last beam along this path left, if the cache holds it. */
+    uint64_t key = lv->b->key;
+    size_t slot = (size_t)((key * 0x9e3779b97f4a7c15ull) >> (64 - TRACE_SEED_BITS));
+    int start = s->seed_keys[slot] == key ? s->seed_faces[slot]
+                                          : walk_start(tr, lv->b->face, lv->b->dir, steps);
+    int seed = exit_face_walk(tr, c, lv->b->dir, start, steps);
     if (seed < 0)
         seed = exit_face(tr, c, lv->b->dir, lv->b->face);
+    if (seed >= 0) {
+        s->seed_keys[slot] = key;
+        s->seed_faces[slot] = seed;
+    }
     if (seed >= 0 && front_candidate(tr, lv, seed))
         flood_pieces(tr, lv, seed);
     /* No face past the centroid, or the flood fill left a real part of the beam uncovered (a
@@ -808,8 +828,8 @@ void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux)
     vec3 s_axis;
     vec3 dummy;
     cross_section_basis(light, &s_axis, &dummy);
-    split sp =
-        fresnel_split(tr, flux, optics_stokes_unpolarized(1.0), s_axis, light, nf, 1.0, tr->n_in);
+    split sp;
+    fresnel_split(tr, flux, optics_stokes_unpolarized(1.0), s_axis, light, nf, 1.0, tr->n_in, &sp);
     int first;
     if (!push_face_polygon(tr, f, &first))
         return;
@@ -825,6 +845,7 @@ void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux)
     tr->s->path[0] = (trace_event){f, 'T'};
     inner_beam b = {.face = f,
                     .count = k,
+                    .key = path_key(14695981039346656037ull, f),
                     .dir = refract_dir(light, nf, 1.0 / tr->n_in, sp.cos_t),
                     .s_axis = sp.s_axis,
                     .flux = sp.flux_t,

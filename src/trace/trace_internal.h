@@ -23,6 +23,9 @@
  * starts, on casters of at most TRACE_START_BIN_FACES faces (one bin beyond). */
 #define TRACE_START_BINS 4
 #define TRACE_START_BIN_FACES 65536
+/* Slots of the seed cache (trace_scratch.seed_keys): 2^TRACE_SEED_BITS. */
+#define TRACE_SEED_BITS 16
+#define TRACE_SEED_SLOTS (1 << TRACE_SEED_BITS)
 
 /* A vertex of a beam polygon in cross-section coordinates, with the label of the edge that
  * starts at this vertex. */
@@ -151,6 +154,11 @@ typedef struct trace_scratch {
     int32_t *walk_starts; /* per face and direction bin: where the walks from it start
                              (trace_beam.c), TRACE_START_UNKNOWN until a beam needs it */
     int walk_start_capacity, start_bins;
+    /* The seed face of the last beam traced along each path in this caster's run, direct
+     * mapped by a hash of the path (TRACE_SEED_SLOTS, 0 = empty): the beams of the other
+     * wavelength samples take the same paths, and their walks start at that face. */
+    uint64_t *seed_keys;
+    int32_t *seed_faces;
     vec3 *face_centre;   /* relative to the caster's centre */
     double *face_radius; /* every vertex of the face lies within it of face_centre */
     int face_capacity;

@@ -33,6 +33,8 @@ static void scratch_free(trace_scratch *s)
     free(s->plane_d);
     free(s->face_centre);
     free(s->walk_starts);
+    free(s->seed_keys);
+    free(s->seed_faces);
     free(s->neighbour);
     free(s->edge_out);
     free(s->edge_offset);
