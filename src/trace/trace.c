@@ -250,12 +250,13 @@ static bool setup_caster(trace_tracer *tr, int c)
     for (long i = 0; i < (long)p->face_count * s->start_bins; i++)
         s->walk_starts[i] = TRACE_START_UNKNOWN; /* found when first needed (trace_beam.c) */
     if (!s->seed_keys) {
-        s->seed_keys = malloc(TRACE_SEED_SLOTS * sizeof *s->seed_keys);
-        s->seed_faces = malloc(TRACE_SEED_SLOTS * sizeof *s->seed_faces);
+        s->seed_keys = calloc(TRACE_SEED_SLOTS, sizeof *s->seed_keys);
+        s->seed_faces = calloc(TRACE_SEED_SLOTS, sizeof *s->seed_faces);
         if (!s->seed_keys || !s->seed_faces)
             return trace_out_of_memory(tr);
     }
-    memset(s->seed_keys, 0, TRACE_SEED_SLOTS * sizeof *s->seed_keys);
+    /* FNV-1a's offset basis, made this run's own by a multiple of an odd constant */
+    s->seed_root = 14695981039346656037ull ^ (++s->seed_runs * 0x9e3779b97f4a7c15ull);
     return build_neighbours(tr);
 }
 

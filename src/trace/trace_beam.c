@@ -736,11 +736,13 @@ static int cut_pieces(trace_tracer *tr, level *lv)
         lv->b->e2, cy);
     int faces = tr->poly->face_count;
     int steps = 64 + 4 * (int)sqrt((double)faces);
-    /* The walk starts where the last beam along this path left, if the cache holds it. */
+    /* The walk starts where the last beam along this path left, if the cache holds it (a
+     * face of this caster, unless two paths' hashes collided across runs). */
     uint64_t key = lv->b->key;
     size_t slot = (size_t)((key * 0x9e3779b97f4a7c15ull) >> (64 - TRACE_SEED_BITS));
-    int start = s->seed_keys[slot] == key ? s->seed_faces[slot]
-                                          : walk_start(tr, lv->b->face, lv->b->dir, steps);
+    int start = s->seed_keys[slot] == key && s->seed_faces[slot] < faces
+                    ? s->seed_faces[slot]
+                    : walk_start(tr, lv->b->face, lv->b->dir, steps);
     int seed = exit_face_walk(tr, c, lv->b->dir, start, steps);
     if (seed < 0)
         seed = exit_face(tr, c, lv->b->dir, lv->b->face);
@@ -845,7 +847,7 @@ void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux)
     tr->s->path[0] = (trace_event){f, 'T'};
     inner_beam b = {.face = f,
                     .count = k,
-                    .key = path_key(14695981039346656037ull, f),
+                    .key = path_key(tr->s->seed_root, f),
                     .dir = refract_dir(light, nf, 1.0 / tr->n_in, sp.cos_t),
                     .s_axis = sp.s_axis,
                     .flux = sp.flux_t,

@@ -154,11 +154,13 @@ typedef struct trace_scratch {
     int32_t *walk_starts; /* per face and direction bin: where the walks from it start
                              (trace_beam.c), TRACE_START_UNKNOWN until a beam needs it */
     int walk_start_capacity, start_bins;
-    /* The seed face of the last beam traced along each path in this caster's run, direct
-     * mapped by a hash of the path (TRACE_SEED_SLOTS, 0 = empty): the beams of the other
-     * wavelength samples take the same paths, and their walks start at that face. */
+    /* The seed face of the last beam traced along each path, direct mapped by a hash of the
+     * path (TRACE_SEED_SLOTS, 0 = empty): the beams of the other wavelength samples take the
+     * same paths, and their walks start at that face. Every caster's run starts the hashes
+     * from its own root, so older entries do not match and nothing has to be cleared. */
     uint64_t *seed_keys;
     int32_t *seed_faces;
+    uint64_t seed_root, seed_runs;
     vec3 *face_centre;   /* relative to the caster's centre */
     double *face_radius; /* every vertex of the face lies within it of face_centre */
     int face_capacity;
