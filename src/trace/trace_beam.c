@@ -122,8 +122,9 @@ static void fresnel_split(const trace_tracer *tr, double flux, optics_stokes pol
     double r = f.tir ? 1.0 : sr.s[0] > 0.0 ? (sr.s[0] < 1.0 ? sr.s[0] : 1.0) : 0.0;
     out->flux_r = flux * r;
     out->flux_t = f.tir ? 0.0 : flux - out->flux_r;
-    out->pol_r = normalized_stokes(sr);
-    out->pol_t = normalized_stokes(st);
+    /* Under TIR the reflection keeps S0 (1) and nothing is transmitted. */
+    out->pol_r = f.tir ? sr : normalized_stokes(sr);
+    out->pol_t = f.tir ? optics_stokes_unpolarized(1.0) : normalized_stokes(st);
 }
 
 /* ---- exit beams ----------------------------------------------------------------------- */
@@ -395,14 +396,17 @@ static inline double max2(double a, double b)
     return a > b ? a : b;
 }
 
-static void bounds2(const trace_pt2 *p, int n, double lo[2], double hi[2])
+/* The polygon's bounding box and the mean of its vertices, in one pass. */
+static void bounds2(const trace_pt2 *p, int n, double lo[2], double hi[2], double mean[2])
 {
-    lo[0] = hi[0] = p[0].x;
-    lo[1] = hi[1] = p[0].y;
+    lo[0] = hi[0] = mean[0] = p[0].x;
+    lo[1] = hi[1] = mean[1] = p[0].y;
     for (int i = 1; i < n; i++) {
         lo[0] = min2(lo[0], p[i].x), hi[0] = max2(hi[0], p[i].x);
         lo[1] = min2(lo[1], p[i].y), hi[1] = max2(hi[1], p[i].y);
+        mean[0] += p[i].x, mean[1] += p[i].y;
     }
+    mean[0] /= n, mean[1] /= n;
 }
 
 /* Face g projected onto the current cross-section into s->face_xy, its first vertex repeated
@@ -724,12 +728,10 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     int first_piece = s->piece_count, first_pt = s->pt_count;
     const trace_pt2 *p = s->pts + lv->p_first;
     int m = lv->b->count;
-    bounds2(p, m, lv->lo, lv->hi);
     /* The centroid of the polygon on its face: the mean of the cross-section lifted there. */
-    double cx = 0.0, cy = 0.0;
-    for (int i = 0; i < m; i++)
-        cx += p[i].x, cy += p[i].y;
-    cx /= m, cy /= m;
+    double mean[2];
+    bounds2(p, m, lv->lo, lv->hi, mean);
+    double cx = mean[0], cy = mean[1];
     vec3 c = vec3_madd(
         vec3_madd(vec3_scale(lv->b->dir, lv->start[0] - cx * lv->start[1] - cy * lv->start[2]),
                   lv->b->e1, cx),
