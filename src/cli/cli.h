@@ -88,9 +88,11 @@ cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optic
 
 /* The tracer's stats as JSON members of the object being written: fluxes, energy error,
  * beams, batches, wavelengths (nm), requested and traced samples, options, cut-off counts,
- * trace_ms. Every command that traces prints them (DESIGN §10). */
+ * the non-convex blends of r's batches on `plane` (trace_nonconvex_blends), trace_ms. Every
+ * command that traces prints them (DESIGN §10). */
 void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o,
-                          const optics_samples *samples, const trace_stats *st);
+                          const optics_samples *samples, const trace_result *r,
+                          const scene_plane *plane);
 
 /* Strict number parsing: the whole string, finite, within [lo, hi]. `what` names the option. */
 cx_status cli_parse_double(const char *s, double lo, double hi, const char *what, double *out,

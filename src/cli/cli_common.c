@@ -394,8 +394,9 @@ cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optic
 }
 
 void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_samples *samples,
-                          const trace_stats *st)
+                          const trace_result *r, const scene_plane *plane)
 {
+    const trace_stats *st = &r->stats;
     int requested = o->lambda_count ? o->lambda_count : o->wavelengths ? (int)o->wavelengths : 3;
     json_kv_number(w, "incident_flux", st->incident_flux);
     json_kv_number(w, "entering_flux", st->incident_flux);
@@ -419,7 +420,7 @@ void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_
     json_kv_int(w, "max_beams", st->max_beams);
     json_kv_int(w, "cut_by_sliver", st->cut_by_sliver);
     json_kv_int(w, "missed_plane", st->missed_plane);
-    json_kv_int(w, "blend_nonconvex", st->blend_nonconvex);
+    json_kv_int(w, "blend_nonconvex", trace_nonconvex_blends(r, plane));
     json_kv_int(w, "batch_splits", st->batch_splits);
     json_kv_number(w, "uncovered_flux", st->uncovered_flux);
     json_kv_number(w, "trace_ms", st->trace_ms);

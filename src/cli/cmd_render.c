@@ -224,7 +224,7 @@ static void write_stats_fields(json_writer *w, const render_opts *o, const rende
     json_kv_int(w, "width", r->renderer.width);
     json_kv_int(w, "height", r->renderer.height);
     json_kv_vec(w, "extent", r->frame.extent, 4);
-    cli_json_trace_stats(w, &o->trace, &r->samples, &r->trace.stats);
+    cli_json_trace_stats(w, &o->trace, &r->samples, &r->trace, &r->scene.plane);
     json_kv_bool(w, "direct", !o->direct_off);
     json_kv_number(w, "direct_irradiance", r->frame.direct_irradiance);
     json_kv_number(w, "image_flux", r->frame.image_flux);

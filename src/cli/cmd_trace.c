@@ -58,12 +58,13 @@ static int parse_args(trace_opts *o, int argc, char **argv, cx_diag *d)
     return 0;
 }
 
-static void write_json(const trace_opts *o, const optics_samples *sm, const trace_result *r)
+static void write_json(const trace_opts *o, const scene *s, const optics_samples *sm,
+                       const trace_result *r)
 {
     json_writer w;
     json_init(&w, stdout);
     json_object_begin(&w);
-    cli_json_trace_stats(&w, &o->trace, sm, &r->stats);
+    cli_json_trace_stats(&w, &o->trace, sm, r, &s->plane);
     json_object_end(&w);
     json_finish(&w);
 }
@@ -138,7 +139,7 @@ static cx_status run_trace(const trace_opts *o, const scene *s, cx_diag *d)
     if (cli_caster_iors(&o->scene, s, &iors, d) == CX_OK &&
         cli_trace_prepare(t, s, iors, &sm, &desc, d) == CX_OK && trace_run(&desc, &r, d) == CX_OK) {
         if (o->json)
-            write_json(o, &sm, &r);
+            write_json(o, s, &sm, &r);
         else
             print_summary(o, s, &sm, &r, requested);
         if (o->beams_path)

@@ -415,7 +415,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     if (tr.status != CX_OK)
         return diag_fail(d, tr.status, "trace: out of memory after %d beams", r->beam_count);
     finish_stats(&tr);
-    if (trace_build_batches(r, r->scratch->labels, &desc->scene->plane, d) != CX_OK)
+    if (trace_build_batches(r, r->scratch->labels, d) != CX_OK)
         return d->status;
     r->stats.batches = r->batch_count;
     r->stats.trace_ms = ms_since(&t0);

@@ -93,8 +93,6 @@ typedef struct trace_batch {
     int32_t vertex_count; /* per sample, after matching */
     int32_t vertex_first; /* into trace_result.batch_vertices */
     int32_t beam_first;   /* beams of the batch are beams[beam_first + s], s < sample_count */
-    bool blend_convex;    /* every blend between neighbours is convex, checked on the
-                             receiving plane (or the exit face when a beam misses it) */
 } trace_batch;
 
 typedef struct trace_stats {
@@ -109,7 +107,6 @@ typedef struct trace_stats {
     double trace_ms;
     long cut_by_sliver;    /* pieces too thin to trace (area ≤ 1e-15 of their parent's) */
     long missed_plane;     /* exit beams that do not reach the plane */
-    long blend_nonconvex;  /* neighbouring pairs in batches whose blends are not all convex */
     long batch_splits;     /* runs split because neighbours' edge orders could not be matched */
     double energy_error;   /* |incident − exit − absorbed − cutoff| / incident */
     long flood_fallbacks;  /* beams whose pieces needed a clip by every face (see trace_beam.c) */
@@ -148,6 +145,12 @@ cx_status trace_check(const trace_desc *desc, cx_diag *d);
  * When false, one wavelength sample carrying the whole spectrum is exact. */
 bool trace_needs_dispersion(const scene *s, const optics_ior_model *iors);
 void trace_result_free(trace_result *r);
+/* The pairs of neighbouring samples in r's batches whose blends (1 − t) P_a + t P_b,
+ * t ∈ [0, 1], are not all convex: checked on the plane where every beam of the batch reaches
+ * it (that is where the GPU blends them), else on the first beam's exit face. A diagnostic,
+ * formed on demand: a non-convex blend is still drawn whole (the GPU rasterises the hull of
+ * P_a ∪ P_b), only its sweep's edge test is approximate near the dent. -1 when out of memory. */
+long trace_nonconvex_blends(const trace_result *r, const scene_plane *plane);
 /* Writes a path signature such as "T3 R5 T2" into buf; returns buf. */
 const char *trace_path_string(const trace_result *r, const trace_beam *b, char *buf, int size);
 

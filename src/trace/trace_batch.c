@@ -344,34 +344,27 @@ static bool blend_convex(const double *a, const double *b, int m)
     return true;
 }
 
-typedef struct batcher {
-    trace_result *r;
-    trace_scratch *s;
-    const int32_t *labels;
-    const scene_plane *plane;
-    vec3 plane_u, plane_w; /* plane_frame of the plane's normal */
-} batcher;
-
-/* The matched polygons of a batch in 2-D: on the receiving plane when every beam reaches it
- * (that is where the GPU blends them), else on the exit face. */
-static void flatten_batch(const batcher *bt, const trace_batch *tb, int first)
+/* The matched polygons of a batch in 2-D, into flat: on the receiving plane when every beam
+ * reaches it (that is where the GPU blends them), else on the exit face. (pu, pw) is the
+ * plane_frame of the plane's normal. */
+static void flatten_batch(const trace_result *r, const trace_batch *tb, const scene_plane *plane,
+                          vec3 pu, vec3 pw, double *flat)
 {
-    const trace_result *r = bt->r;
     bool on_plane = true;
     for (int s = 0; s < tb->sample_count; s++)
         on_plane = on_plane && r->beams[tb->beam_first + s].reaches_plane;
     vec3 u = {0, 0, 0}, w = u;
     if (!on_plane)
-        batch_frame(r, first, &u, &w);
-    vec3 pn = bt->plane->normal, pu = bt->plane_u, pw = bt->plane_w;
+        batch_frame(r, tb->beam_first, &u, &w);
+    vec3 pn = plane->normal;
     for (int s = 0; s < tb->sample_count; s++) {
         const trace_beam *b = &r->beams[tb->beam_first + s];
         double inv = on_plane ? 1.0 / vec3_dot(pn, b->dir) : 0.0;
         for (int k = 0; k < tb->vertex_count; k++) {
             vec3 p = r->batch_vertices[tb->vertex_first + s * tb->vertex_count + k];
-            double *out = bt->s->flat + 2 * (s * tb->vertex_count + k);
+            double *out = flat + 2 * (s * tb->vertex_count + k);
             if (on_plane) {
-                p = vec3_madd(p, b->dir, (bt->plane->d - vec3_dot(pn, p)) * inv);
+                p = vec3_madd(p, b->dir, (plane->d - vec3_dot(pn, p)) * inv);
                 out[0] = vec3_dot(p, pu), out[1] = vec3_dot(p, pw);
             } else {
                 out[0] = vec3_dot(p, u), out[1] = vec3_dot(p, w);
@@ -379,6 +372,37 @@ static void flatten_batch(const batcher *bt, const trace_batch *tb, int first)
         }
     }
 }
+
+long trace_nonconvex_blends(const trace_result *r, const scene_plane *plane)
+{
+    long most = 0, count = 0;
+    for (int i = 0; i < r->batch_count; i++) {
+        long need = 2L * r->batches[i].sample_count * r->batches[i].vertex_count;
+        most = need > most ? need : most;
+    }
+    double *flat = most > 0 ? malloc(sizeof *flat * (size_t)most) : NULL;
+    if (most > 0 && !flat)
+        return -1;
+    vec3 pu, pw;
+    plane_frame(plane->normal, &pu, &pw);
+    for (int i = 0; i < r->batch_count; i++) {
+        const trace_batch *tb = &r->batches[i];
+        if (tb->sample_count < 2)
+            continue;
+        flatten_batch(r, tb, plane, pu, pw, flat);
+        int m = tb->vertex_count;
+        for (int s = 0; s + 1 < tb->sample_count; s++)
+            count += !blend_convex(flat + 2 * s * m, flat + 2 * (s + 1) * m, m);
+    }
+    free(flat);
+    return count;
+}
+
+typedef struct batcher {
+    trace_result *r;
+    trace_scratch *s;
+    const int32_t *labels;
+} batcher;
 
 static bool reserve(batcher *bt, int count, long total)
 {
@@ -393,8 +417,7 @@ static bool reserve(batcher *bt, int count, long total)
                       sizeof *r->batches) &&
            trace_grow((void **)&r->batch_vertices, &r->batch_vertex_capacity,
                       (long)r->batch_vertex_count + (long)count * total,
-                      sizeof *r->batch_vertices) &&
-           trace_grow((void **)&s->flat, &s->flat_capacity, 2L * count * total, sizeof *s->flat);
+                      sizeof *r->batch_vertices);
 }
 
 /* The union label cycle of beams [first, first + count), in cyc (storage at s->merged).
@@ -456,8 +479,7 @@ static int build_batch(batcher *bt, int first, int count)
                         .sample_count = count,
                         .vertex_count = m.count,
                         .vertex_first = r->batch_vertex_count,
-                        .beam_first = first,
-                        .blend_convex = true};
+                        .beam_first = first};
     for (int i = 0; i < count; i++) {
         trace_beam *b = &r->beams[first + i];
         match_vertices(bt->labels + b->vertex_first, b->vertex_count, &m, s->match);
@@ -465,15 +487,6 @@ static int build_batch(batcher *bt, int first, int count)
             r->batch_vertices[r->batch_vertex_count++] = r->vertices[b->vertex_first + s->match[k]];
         b->batch = r->batch_count;
     }
-    /* A blend that is not convex is still drawn: the GPU rasterises the hull of P_a ∪ P_b,
-     * which covers every point of every blend, so no energy is lost; only the sweep's edge
-     * test is then approximate near the dent. The stats count such pairs. */
-    flatten_batch(bt, tb, first);
-    for (int i = 0; i + 1 < count; i++)
-        if (!blend_convex(s->flat + 2 * i * m.count, s->flat + 2 * (i + 1) * m.count, m.count)) {
-            tb->blend_convex = false;
-            r->stats.blend_nonconvex++;
-        }
     r->batch_count++;
     return count;
 }
@@ -503,13 +516,11 @@ static bool sort_into_groups(batcher *bt)
     return true;
 }
 
-cx_status trace_build_batches(trace_result *r, const int32_t *labels, const scene_plane *plane,
-                              cx_diag *d)
+cx_status trace_build_batches(trace_result *r, const int32_t *labels, cx_diag *d)
 {
-    batcher bt = {.r = r, .s = r->scratch, .labels = labels, .plane = plane};
+    batcher bt = {.r = r, .s = r->scratch, .labels = labels};
     if (r->beam_count == 0)
         return CX_OK;
-    plane_frame(plane->normal, &bt.plane_u, &bt.plane_w);
     if (!sort_into_groups(&bt))
         return diag_fail(d, CX_RUNTIME, "trace: out of memory sorting %d beams", r->beam_count);
     for (int i = 0; i < r->beam_count;) {

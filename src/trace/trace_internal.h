@@ -110,9 +110,8 @@ optics_stokes trace_stokes_turn(optics_stokes in, double c, double s);
 /* ---- batches (trace_batch.c) ---------------------------------------------------------- */
 
 /* Sorts the exit beams into batches and writes the matched vertices. `labels` runs parallel
- * to r->vertices; `plane` is the receiving plane (for the convexity check of the blends). */
-cx_status trace_build_batches(trace_result *r, const int32_t *labels, const scene_plane *plane,
-                              cx_diag *d);
+ * to r->vertices. */
+cx_status trace_build_batches(trace_result *r, const int32_t *labels, cx_diag *d);
 
 /* A piece of a beam cut out by one target face (a "virtual facet"). */
 typedef struct trace_piece {
@@ -184,8 +183,6 @@ typedef struct trace_scratch {
     int32_t *order, *order_tmp;
     uint64_t *hash;
     int order_capacity;
-    double *flat; /* matched polygons of one batch in 2-D, for the convexity check */
-    int flat_capacity;
     trace_beam *beams_tmp;
     int beams_tmp_capacity;
     int32_t *merged; /* three label cycles: the batch's, a merge target, one beam's */

@@ -54,7 +54,6 @@ static void scratch_free(trace_scratch *s)
     free(s->labels);
     free(s->order);
     free(s->hash);
-    free(s->flat);
     free(s->order_tmp);
     free(s->beams_tmp);
     free(s->merged);

@@ -47,8 +47,7 @@ static void add_batch(synth *s, int sample_first, int count, int n, const vec3 *
                        .sample_count = count,
                        .vertex_count = n,
                        .vertex_first = tr->batch_vertex_count,
-                       .beam_first = tr->beam_count,
-                       .blend_convex = true};
+                       .beam_first = tr->beam_count};
     for (int k = 0; k < count; k++) {
         bool ok = !reaches || reaches[k];
         s->beams[tr->beam_count++] = (trace_beam){.sample = sample_first + k,

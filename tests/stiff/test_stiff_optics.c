@@ -219,13 +219,15 @@ static void dispersion(double disp)
                 move = fmax(move, vec3_length(vec3_sub(v[s * b->vertex_count + i],
                                                        v[(s - 1) * b->vertex_count + i])));
     }
+    long nonconvex = trace_nonconvex_blends(&r, &f.scene.plane);
+    CHECK(nonconvex >= 0);
     if (disp == 0.0)
-        CHECK(move == 0.0 && full == r.batch_count && r.stats.blend_nonconvex == 0);
+        CHECK(move == 0.0 && full == r.batch_count && nonconvex == 0);
     else if (disp < 1e-6)
-        CHECK(move <= 1e-6 && r.stats.blend_nonconvex == 0);
+        CHECK(move <= 1e-6 && nonconvex == 0);
     printf("dispersion %g: %d beams, %d batches (%ld with all 7 samples), largest move between "
            "neighbours %.3g, %ld non-convex blends, %ld splits, energy error %.2g, n %.4f..%.4f\n",
-           disp, r.beam_count, r.batch_count, full, move, r.stats.blend_nonconvex,
+           disp, r.beam_count, r.batch_count, full, move, nonconvex,
            r.stats.batch_splits, r.stats.energy_error, optics_ior(&m, 780.0),
            optics_ior(&m, 380.0));
     trace_result_free(&r);

@@ -224,7 +224,7 @@ static bool same_batch(const trace_batch *a, const trace_batch *b)
 {
     return a->sample_first == b->sample_first && a->sample_count == b->sample_count &&
            a->vertex_count == b->vertex_count && a->vertex_first == b->vertex_first &&
-           a->beam_first == b->beam_first && a->blend_convex == b->blend_convex;
+           a->beam_first == b->beam_first;
 }
 
 /* True when a and b hold the same beams, polygons, paths and batches, bit for bit. */

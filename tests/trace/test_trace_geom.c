@@ -1,7 +1,8 @@
 /* The tracer's plane geometry against brute force: the exponential integral over triangles
- * (Beer–Lambert across a beam), convex clipping with labels. */
+ * (Beer–Lambert across a beam), convex clipping with labels, the convexity of blends. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "check.h"
 #include "trace/trace_internal.h"
@@ -97,10 +98,87 @@ static void stokes_turn(void)
     }
 }
 
+/* A convex counter-clockwise quadrilateral: four increasing angles on an ellipse, often a
+ * long one, turned and moved at random. */
+static double uniform(unsigned *seed)
+{
+    return rand_r(seed) / (double)RAND_MAX;
+}
+static void random_quad(unsigned *seed, double (*q)[2])
+{
+    double rx = 0.05 + 2.0 * uniform(seed), ry = 0.05 + 2.0 * uniform(seed);
+    double cx = 2.0 * uniform(seed), turn = 6.28 * uniform(seed), a = 0.0;
+    for (int i = 0; i < 4; i++) {
+        a += 0.3 + 1.2 * uniform(seed); /* < 2π in all */
+        double x = rx * cos(a), y = ry * sin(a);
+        q[i][0] = cx + x * cos(turn) - y * sin(turn), q[i][1] = x * sin(turn) + y * cos(turn);
+    }
+}
+
+/* The smallest turn (cross product of successive edges) of (1 − t)A + tB over a fine grid of
+ * t: < 0 somewhere means a blend is not convex. */
+static double brute_min_turn(const double (*a)[2], const double (*b)[2])
+{
+    double worst = INFINITY;
+    for (int step = 0; step <= 2000; step++) {
+        double t = step / 2000.0, p[4][2];
+        for (int i = 0; i < 4; i++)
+            for (int c = 0; c < 2; c++)
+                p[i][c] = (1 - t) * a[i][c] + t * b[i][c];
+        for (int i = 0; i < 4; i++) {
+            const double *u = p[i], *v = p[(i + 1) % 4], *w = p[(i + 2) % 4];
+            double turn = (v[0] - u[0]) * (w[1] - v[1]) - (v[1] - u[1]) * (w[0] - v[0]);
+            worst = fmin(worst, turn);
+        }
+    }
+    return worst;
+}
+
+/* trace_nonconvex_blends on batches of two quadrilaterals seen on the plane y = 0, built by
+ * hand, against brute_min_turn. */
+static void blend_convexity(void)
+{
+    enum { PAIRS = 400 };
+    static trace_beam beams[2 * PAIRS];
+    static trace_batch batches[PAIRS];
+    static vec3 vertices[8 * PAIRS];
+    scene_plane plane = {.normal = {0, 1, 0}, .d = 0.0};
+    unsigned seed = 7u;
+    long want = 0, ambiguous = 0;
+    for (int k = 0; k < PAIRS; k++) {
+        double a[4][2], b[4][2];
+        random_quad(&seed, a);
+        random_quad(&seed, b);
+        double turn = brute_min_turn((const double (*)[2])a, (const double (*)[2])b);
+        bool bad = turn < 0.0;
+        ambiguous += fabs(turn) < 1e-6;
+        want += bad;
+        batches[k] = (trace_batch){.sample_count = 2, .vertex_count = 4,
+                                   .vertex_first = 8 * k, .beam_first = 2 * k};
+        for (int s = 0; s < 2; s++) {
+            /* the polygon above the plane, travelling straight down onto it */
+            beams[2 * k + s] = (trace_beam){.sample = s, .batch = k, .vertex_count = 4,
+                                            .dir = {0, -1, 0}, .reaches_plane = true};
+            for (int i = 0; i < 4; i++) {
+                const double *p = s ? b[i] : a[i];
+                vertices[8 * k + 4 * s + i] = vec3_make(p[0], 1.0, p[1]);
+            }
+        }
+    }
+    trace_result r = {.beam_count = 2 * PAIRS, .beams = beams, .batch_count = PAIRS,
+                      .batches = batches, .batch_vertex_count = 8 * PAIRS,
+                      .batch_vertices = vertices};
+    CHECK(ambiguous == 0);
+    CHECK(want > 20 && want < PAIRS - 20); /* both kinds occur */
+    CHECK(trace_nonconvex_blends(&r, &plane) == want);
+    printf("blends: %ld of %d pairs not convex, as brute force finds\n", want, PAIRS);
+}
+
 int main(void)
 {
     exp_integral();
     clipping();
+    blend_convexity();
     stokes_turn();
     return check_finish();
 }
