@@ -721,7 +721,27 @@ static void flood_pieces(trace_tracer *tr, level *lv, int seed)
     }
 }
 
-/* Cuts the beam's cross-section into pieces, one per face it reaches. */
+/* Puts the level's pieces in the order of their faces and sums their pre integrals in that
+ * order: what the beam hands on then does not depend on where the flood started. */
+static void order_pieces(trace_tracer *tr, level *lv, int first_piece)
+{
+    trace_piece *p = tr->s->pieces;
+    int end = tr->s->piece_count;
+    if (end - first_piece < 2)
+        return; /* covered is the one piece's pre already */
+    for (int i = first_piece + 1; i < end; i++)
+        for (int j = i; j > first_piece && p[j - 1].face > p[j].face; j--) {
+            trace_piece t = p[j];
+            p[j] = p[j - 1];
+            p[j - 1] = t;
+        }
+    lv->covered = 0.0;
+    for (int i = first_piece; i < end; i++)
+        lv->covered += p[i].pre;
+}
+
+/* Cuts the beam's cross-section into pieces, one per face it reaches, in the order of their
+ * faces. */
 static int cut_pieces(trace_tracer *tr, level *lv)
 {
     trace_scratch *s = tr->s;
@@ -738,22 +758,36 @@ static int cut_pieces(trace_tracer *tr, level *lv)
         lv->b->e2, cy);
     int faces = tr->poly->face_count;
     int steps = 64 + 4 * (int)sqrt((double)faces);
-    /* The walk starts where the last beam along this path left, if the cache holds it (a
-     * face of this caster, unless two paths' hashes collided across runs). */
+    /* The flood starts where the last beam along this path left, if the cache holds it (a
+     * face of this caster, unless two paths' hashes collided across runs): any face that
+     * receives part of the beam will do. Should that face receive none of this one, the walk
+     * finds a seed. */
     uint64_t key = lv->b->key;
     size_t slot = (size_t)((key * 0x9e3779b97f4a7c15ull) >> (64 - TRACE_SEED_BITS));
-    int start = s->seed_keys[slot] == key && s->seed_faces[slot] < faces
-                    ? s->seed_faces[slot]
-                    : walk_start(tr, lv->b->face, lv->b->dir, steps);
-    int seed = exit_face_walk(tr, c, lv->b->dir, start, steps);
-    if (seed < 0)
-        seed = exit_face(tr, c, lv->b->dir, lv->b->face);
-    if (seed >= 0) {
-        s->seed_keys[slot] = key;
-        s->seed_faces[slot] = seed;
+    bool cached = s->seed_keys[slot] == key && s->seed_faces[slot] < faces;
+    for (;;) {
+        int seed = cached ? s->seed_faces[slot] : -1;
+        if (!cached) {
+            seed = exit_face_walk(tr, c, lv->b->dir,
+                                  walk_start(tr, lv->b->face, lv->b->dir, steps), steps);
+            if (seed < 0)
+                seed = exit_face(tr, c, lv->b->dir, lv->b->face);
+            if (seed >= 0) {
+                s->seed_keys[slot] = key;
+                s->seed_faces[slot] = seed;
+            }
+        }
+        if (seed >= 0 && front_candidate(tr, lv, seed))
+            flood_pieces(tr, lv, seed);
+        if (!cached || lv->covered >= (1.0 - 1e-6) * lv->b->whole)
+            break;
+        s->pt_count = first_pt;
+        s->piece_count = first_piece;
+        lv->covered = 0.0;
+        s->stamp_now++; /* unmarks the faces the flood visited */
+        cached = false;
     }
-    if (seed >= 0 && front_candidate(tr, lv, seed))
-        flood_pieces(tr, lv, seed);
+    order_pieces(tr, lv, first_piece);
     /* No face past the centroid, or the flood fill left a real part of the beam uncovered (a
      * piece it had to cross was too thin to keep): every face then gets its clip. Smaller
      * gaps are cracks: faces stored in float coordinates are planar to ~1e-8 of the object's

@@ -395,6 +395,15 @@ static void models(const char *dir)
             if (st == CX_OK) {
                 check_result(&r, path);
                 traced++;
+                /* The gems are symmetric: rays through edges and vertices are common. The
+                 * result is still the same bit for bit when traced again (caches warm) and
+                 * on 3 threads (caches split between workers). */
+                trace_result again = {0};
+                CHECK(trace_run(&desc, &again, &td) == CX_OK &&
+                      trace_run(&desc, &again, &td) == CX_OK && same_result(&r, &again));
+                desc.threads = 3;
+                CHECK(trace_run(&desc, &again, &td) == CX_OK && same_result(&r, &again));
+                trace_result_free(&again);
             } else {
                 printf("%s: not traced: %s\n", e->d_name, td.message);
                 CHECK(st == CX_INPUT);
