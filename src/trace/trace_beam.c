@@ -4,8 +4,11 @@
  * A beam is cut in its cross-section plane (perpendicular to its direction), where areas are
  * the flux-carrying areas: its polygon and the faces it heads to are projected there and
  * clipped. The pieces of one beam tile its cross-section as the faces tile the caster's far
- * side, so a flood fill from the face where the beam's centroid leaves finds them all with
- * one clip each. The recursion is depth first, with the path and the polygons on stacks. */
+ * side, so a flood fill from any face that receives part of it finds them all with one clip
+ * each: from the face where the last beam along the same path left (another wavelength
+ * sample's), or else where the beam's centroid leaves. The pieces are then put in the order
+ * of their faces, so nothing depends on that choice. The recursion is depth first, with the
+ * path and the polygons on stacks. */
 #include <math.h>
 #include <string.h>
 
@@ -697,8 +700,8 @@ static int walk_start(trace_tracer *tr, int f, vec3 d, int steps)
 }
 
 /* The pieces tile the beam's cross-section like the faces tile the object's far side, so
- * from the face where the beam's centroid leaves a flood fill across the face edges that the
- * pieces were cut by finds every piece, with one clip per piece. */
+ * from a face that receives part of the beam (seed) a flood fill across the face edges that
+ * the pieces were cut by finds every piece, with one clip per piece. */
 static void flood_pieces(trace_tracer *tr, level *lv, int seed)
 {
     trace_scratch *s = tr->s;

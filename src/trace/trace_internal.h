@@ -155,7 +155,7 @@ typedef struct trace_scratch {
     int walk_start_capacity, start_bins;
     /* The seed face of the last beam traced along each path, direct mapped by a hash of the
      * path (TRACE_SEED_SLOTS, 0 = empty): the beams of the other wavelength samples take the
-     * same paths, and their walks start at that face. Every caster's run starts the hashes
+     * same paths, and their floods start at that face. Every caster's run starts the hashes
      * from its own root, so older entries do not match and nothing has to be cleared. */
     uint64_t *seed_keys;
     int32_t *seed_faces;
