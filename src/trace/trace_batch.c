@@ -31,11 +31,10 @@ static double pseudo_angle(double x, double y)
 static uint64_t signature_hash(const trace_result *r, const trace_beam *b)
 {
     uint64_t h = 1469598103934665603ull;
-    h = (h ^ (uint64_t)(uint32_t)b->caster) * 1099511628211ull;
+    h = trace_fnv1a(h, (uint32_t)b->caster);
     for (int i = 0; i < b->event_count; i++) {
         const trace_event *e = &r->events[b->event_first + i];
-        h = (h ^ (uint64_t)(uint32_t)e->face) * 1099511628211ull;
-        h = (h ^ (uint64_t)(uint32_t)e->kind) * 1099511628211ull;
+        h = trace_fnv1a(trace_fnv1a(h, (uint32_t)e->face), (uint32_t)e->kind);
     }
     return h;
 }

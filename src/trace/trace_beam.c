@@ -48,7 +48,7 @@ static void propagate(trace_tracer *tr, const inner_beam *b);
  * inside, every event but the first is a reflection). Never 0, the seed cache's empty key. */
 static uint64_t path_key(uint64_t key, int face)
 {
-    key = (key ^ (uint32_t)face) * 1099511628211ull;
+    key = trace_fnv1a(key, (uint32_t)face);
     return key ? key : 1;
 }
 
@@ -591,7 +591,6 @@ static int add_piece(trace_tracer *tr, level *lv, int g)
     if (!whole)
         s->pt_count += n;
     piece_integrals(tr, lv, pc);
-    lv->covered += pc->pre;
     return n;
 }
 
@@ -724,14 +723,17 @@ static void flood_pieces(trace_tracer *tr, level *lv, int seed)
     }
 }
 
-/* Puts the level's pieces in the order of their faces and sums their pre integrals in that
- * order: what the beam hands on then does not depend on where the flood started. */
-static void order_pieces(trace_tracer *tr, level *lv, int first_piece)
+/* Puts the level's pieces in the order of their faces and sets lv->covered, the sum of their
+ * pre integrals in that order: what the beam hands on then does not depend on where the flood
+ * started. */
+static inline void order_pieces(trace_tracer *tr, level *lv, int first_piece)
 {
     trace_piece *p = tr->s->pieces;
     int end = tr->s->piece_count;
-    if (end - first_piece < 2)
-        return; /* covered is the one piece's pre already */
+    if (end - first_piece <= 1) { /* most beams land on one face */
+        lv->covered = end > first_piece ? p[first_piece].pre : 0.0;
+        return;
+    }
     for (int i = first_piece + 1; i < end; i++)
         for (int j = i; j > first_piece && p[j - 1].face > p[j].face; j--) {
             trace_piece t = p[j];
@@ -769,8 +771,10 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     size_t slot = (size_t)((key * 0x9e3779b97f4a7c15ull) >> (64 - TRACE_SEED_BITS));
     bool cached = s->seed_keys[slot] == key && s->seed_faces[slot] < faces;
     for (;;) {
-        int seed = cached ? s->seed_faces[slot] : -1;
-        if (!cached) {
+        int seed;
+        if (cached) {
+            seed = s->seed_faces[slot];
+        } else {
             seed = exit_face_walk(tr, c, lv->b->dir,
                                   walk_start(tr, lv->b->face, lv->b->dir, steps), steps);
             if (seed < 0)
@@ -782,15 +786,14 @@ static int cut_pieces(trace_tracer *tr, level *lv)
         }
         if (seed >= 0 && front_candidate(tr, lv, seed))
             flood_pieces(tr, lv, seed);
+        order_pieces(tr, lv, first_piece);
         if (!cached || lv->covered >= (1.0 - 1e-6) * lv->b->whole)
             break;
         s->pt_count = first_pt;
         s->piece_count = first_piece;
-        lv->covered = 0.0;
         s->stamp_now++; /* unmarks the faces the flood visited */
         cached = false;
     }
-    order_pieces(tr, lv, first_piece);
     /* No face past the centroid, or the flood fill left a real part of the beam uncovered (a
      * piece it had to cross was too thin to keep): every face then gets its clip. Smaller
      * gaps are cracks: faces stored in float coordinates are planar to ~1e-8 of the object's
@@ -799,11 +802,11 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     if (!(lv->covered >= (1.0 - 1e-6) * lv->b->whole)) {
         s->pt_count = first_pt;
         s->piece_count = first_piece;
-        lv->covered = 0.0;
         tr->st->flood_fallbacks++;
         for (int g = 0; g < tr->poly->face_count; g++)
             if (front_candidate(tr, lv, g))
                 add_piece(tr, lv, g);
+        order_pieces(tr, lv, first_piece); /* in face order already: sums covered */
     }
     return s->piece_count - first_piece;
 }

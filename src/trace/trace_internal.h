@@ -72,6 +72,12 @@ static inline double trace_sum_value(const trace_sum *s)
     return s->sum + s->comp;
 }
 
+/* One step of the FNV-1a hash: h extended by the 32-bit value v. */
+static inline uint64_t trace_fnv1a(uint64_t h, uint32_t v)
+{
+    return (h ^ v) * 1099511628211ull;
+}
+
 /* Grows *p (elements of `size` bytes, capacity *cap) to hold at least `need`; false when out
  * of memory or the count would overflow an int. The check is inline: the hot loop calls it
  * for every beam, and it almost never has to grow. */
