@@ -125,9 +125,9 @@ static void fresnel_split(const trace_tracer *tr, double flux, optics_stokes pol
     double r = f.tir ? 1.0 : sr.s[0] > 0.0 ? (sr.s[0] < 1.0 ? sr.s[0] : 1.0) : 0.0;
     out->flux_r = flux * r;
     out->flux_t = f.tir ? 0.0 : flux - out->flux_r;
-    /* Under TIR the reflection keeps S0 (1) and nothing is transmitted. */
+    /* Under TIR the reflection keeps S0 = 1, so it needs no rescaling. */
     out->pol_r = f.tir ? sr : normalized_stokes(sr);
-    out->pol_t = f.tir ? optics_stokes_unpolarized(1.0) : normalized_stokes(st);
+    out->pol_t = normalized_stokes(st); /* unpolarised when nothing is transmitted */
 }
 
 /* ---- exit beams ----------------------------------------------------------------------- */

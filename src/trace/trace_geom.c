@@ -19,8 +19,8 @@ static trace_pt2 lerp_pt(const trace_pt2 *p, const trace_pt2 *q, double t, int32
  * Points within tol of the line count as inside, so a line through an existing edge (faces
  * whose pulled-back constraints coincide, like the parallel faces of a box) leaves that edge
  * and its label alone instead of letting rounding pick one; the pieces may then overlap by
- * that much, which the caller's flux normalisation absorbs. Returns the vertex count of the result, or
- * -1 when every vertex is inside: out is not written then, the input is the result. */
+ * that much, which the caller's flux normalisation absorbs. Returns the vertex count of the
+ * result, or -1 when every vertex is inside: out is not written then, the input is the result. */
 int trace_clip_halfplane(const trace_pt2 *in, int n, double ax, double ay, double bx, double by,
                          int32_t label, double tol, trace_pt2 *out)
 {
