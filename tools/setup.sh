@@ -17,6 +17,7 @@ packages=(
     # build
     gcc g++ pkg-config meson ninja-build glslang-tools
     libvulkan-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libpng-dev
+    libx11-dev libxrandr-dev # glfw3native.h, for the viewer's X11 connection
     # run: the lavapipe CPU Vulkan device and the validation layer
     mesa-vulkan-drivers vulkan-validationlayers libvulkan1
     # test: the libFuzzer runtime comes with clang's compiler-rt

@@ -9,7 +9,7 @@
 #include <GLFW/glfw3.h>
 
 #if defined(__linux__) && defined(__has_include)
-#if __has_include(<X11/Xlib.h>)
+#if __has_include(<X11/Xlib.h>) && __has_include(<X11/extensions/Xrandr.h>) /* glfw3native.h's */
 #define VIEW_HAVE_X11 1
 #define GLFW_EXPOSE_NATIVE_X11
 #include <GLFW/glfw3native.h>
