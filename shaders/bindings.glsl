@@ -31,6 +31,7 @@ layout(std430, set = 0, binding = GPU_BINDING_COUNTERS) BINDINGS_ACCESS buffer C
     uint counters[];
 };
 layout(std430, set = 0, binding = GPU_BINDING_EDGES) BINDINGS_ACCESS buffer Edges { vec4 edges[]; };
+layout(set = 0, binding = GPU_BINDING_EDGE_TEXELS) uniform samplerBuffer edge_texels;
 
 layout(push_constant) uniform Push { gpu_push pc; };
 

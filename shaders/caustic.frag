@@ -23,8 +23,11 @@ uint g_pa, g_pb, g_edges;
 vec2 g_origin;
 #define SWEEP_VERTEX_A(i) (plane[g_pa + (i)] - g_origin)
 #define SWEEP_VERTEX_B(i) (plane[g_pb + (i)] - g_origin)
-// The edges the compute pass formed for this sweep (sweeps.comp, write_edges).
-#define SWEEP_EDGE(i) sweep_edge(edges[g_edges + 2u * (i)], edges[g_edges + 2u * (i) + 1u])
+// The edges the compute pass formed for this sweep (sweeps.comp, write_edges), through their
+// texel view (bindings.glsl).
+#define SWEEP_EDGE(i)                                                                              \
+    sweep_edge(texelFetch(edge_texels, int(g_edges + 2u * (i))),                                   \
+               texelFetch(edge_texels, int(g_edges + 2u * (i) + 1u)))
 #ifdef CAUSTIC_FLIPPING
 #define SWEEP_BOTH_ORIENTATIONS
 #endif

@@ -69,7 +69,9 @@ typedef struct gpu_pipelines {
 cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int points_per_pixel,
                                cx_diag *d);
 void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p);
-/* Points the descriptor set at the buffers, one per GPU_BINDING_*. */
-void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer *buffers);
+/* Points the descriptor set at the storage buffers, one per GPU_BINDING_* below
+ * GPU_BUFFER_COUNT, and at the edges' texel view. */
+void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer *buffers,
+                        VkBufferView edge_texels);
 
 #endif

@@ -14,7 +14,7 @@
 #ifndef CAUSTICS_GPU_LAYOUT_H
 #define CAUSTICS_GPU_LAYOUT_H
 
-/* ---- descriptor set 0, all storage buffers ------------------------------------------- */
+/* ---- descriptor set 0: storage buffers, and one texel view --------------------------- */
 #define GPU_BINDING_VERTICES 0    /* gpu_vertex[]: batch vertex ray origins (input) */
 #define GPU_BINDING_BEAMS 1       /* gpu_beam[]: per-beam direction, colour, flux (input) */
 #define GPU_BINDING_BATCHES 2     /* gpu_batch[] (input) */
@@ -28,7 +28,12 @@
 #define GPU_BINDING_COUNTERS 9    /* uint[GPU_COUNTER_COUNT]: what the compute pass counts */
 #define GPU_BINDING_EDGES 10      /* vec4[]: analytic sweeps' edges (sweep_edge: k, g), 2 per edge,
                                    * at the record's hull_first (a hull has room for 2n points) */
-#define GPU_BINDING_COUNT 11
+#define GPU_BUFFER_COUNT 11       /* the storage buffers above, one per binding */
+/* The edges buffer again, as a uniform texel buffer (RGBA32F, one texel per vec4) for the
+ * fragment shader: a CPU device loads a storage buffer lane by lane, each component behind a
+ * branch, and texels as one gather. */
+#define GPU_BINDING_EDGE_TEXELS 11
+#define GPU_BINDING_COUNT 12
 
 /* Counters: records with a focus side (zero area: its flux spread over the hull or splatted
  * into one pixel, DESIGN §7). */

@@ -20,12 +20,17 @@
 static cx_status create_set_layout(const vk_context *ctx, gpu_pipelines *p, cx_diag *d)
 {
     VkDescriptorSetLayoutBinding bindings[GPU_BINDING_COUNT];
-    for (uint32_t k = 0; k < GPU_BINDING_COUNT; k++)
+    for (uint32_t k = 0; k < GPU_BUFFER_COUNT; k++)
         bindings[k] = (VkDescriptorSetLayoutBinding){.binding = k,
                                                      .descriptorType =
                                                          VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                                      .descriptorCount = 1,
                                                      .stageFlags = ALL_STAGES};
+    bindings[GPU_BINDING_EDGE_TEXELS] =
+        (VkDescriptorSetLayoutBinding){.binding = GPU_BINDING_EDGE_TEXELS,
+                                       .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                       .descriptorCount = 1,
+                                       .stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT};
     VkDescriptorSetLayoutCreateInfo info = {
         .sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
         .bindingCount = GPU_BINDING_COUNT,
@@ -45,11 +50,12 @@ static cx_status create_set_layout(const vk_context *ctx, gpu_pipelines *p, cx_d
 
 static cx_status create_set(const vk_context *ctx, gpu_pipelines *p, cx_diag *d)
 {
-    VkDescriptorPoolSize size = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, GPU_BINDING_COUNT};
+    VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, GPU_BUFFER_COUNT},
+                                    {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1}};
     VkDescriptorPoolCreateInfo pool = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
                                        .maxSets = 1,
-                                       .poolSizeCount = 1,
-                                       .pPoolSizes = &size};
+                                       .poolSizeCount = 2,
+                                       .pPoolSizes = sizes};
     if (vk_check(vkCreateDescriptorPool(ctx->device, &pool, NULL, &p->pool),
                  "vkCreateDescriptorPool", d) != CX_OK)
         return d->status;
@@ -219,11 +225,12 @@ void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p)
     *p = (gpu_pipelines){0};
 }
 
-void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer *buffers)
+void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer *buffers,
+                        VkBufferView edge_texels)
 {
-    VkDescriptorBufferInfo infos[GPU_BINDING_COUNT];
+    VkDescriptorBufferInfo infos[GPU_BUFFER_COUNT];
     VkWriteDescriptorSet writes[GPU_BINDING_COUNT];
-    for (uint32_t k = 0; k < GPU_BINDING_COUNT; k++) {
+    for (uint32_t k = 0; k < GPU_BUFFER_COUNT; k++) {
         infos[k] = (VkDescriptorBufferInfo){buffers[k], 0, VK_WHOLE_SIZE};
         writes[k] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
                                            .dstSet = p->set,
@@ -232,5 +239,12 @@ void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer 
                                            .descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                            .pBufferInfo = &infos[k]};
     }
+    writes[GPU_BINDING_EDGE_TEXELS] =
+        (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
+                               .dstSet = p->set,
+                               .dstBinding = GPU_BINDING_EDGE_TEXELS,
+                               .descriptorCount = 1,
+                               .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                               .pTexelBufferView = &edge_texels};
     vkUpdateDescriptorSets(ctx->device, GPU_BINDING_COUNT, writes, 0, NULL);
 }

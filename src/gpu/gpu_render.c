@@ -15,18 +15,19 @@
 #define QUERY_COUNT 4
 
 typedef struct gpu_targets {
-    vk_buffer buffers[GPU_BINDING_COUNT];
+    vk_buffer buffers[GPU_BUFFER_COUNT];
     vk_buffer readback;
     VkImage image;              /* the target, one sample per pixel: what is read back */
     VkDeviceMemory image_memory;
     VkImageView view;
+    VkBufferView edge_texels; /* the edges buffer's texel view (GPU_BINDING_EDGE_TEXELS) */
     VkQueryPool queries;
     bool bound; /* the descriptor set points at the current buffers */
 } gpu_targets;
 
-static const char *const buffer_names[GPU_BINDING_COUNT] = {
+static const char *const buffer_names[GPU_BUFFER_COUNT] = {
     "vertices", "beams", "batches", "plane vertices", "sweeps", "hulls", "draws", "shadow",
-    "draws per pixel", "counters"};
+    "draws per pixel", "counters", "edges"};
 
 static double now_ms(void)
 {
@@ -55,11 +56,40 @@ static cx_status ensure_buffer(gpu_renderer *r, int binding, VkDeviceSize size_b
     VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     if (binding == GPU_BINDING_DRAWS || binding == GPU_BINDING_DRAWS_PIXEL)
         usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
+    if (binding == GPU_BINDING_EDGES)
+        usage |= VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
     vk_buffer_desc desc = {.size_bytes = size_bytes + size_bytes / 2,
                            .usage = usage,
                            .host_visible = uploaded(binding),
                            .name = buffer_names[binding]};
     return vk_buffer_create(r->ctx, &desc, b, d);
+}
+
+/* The texel view of the edges buffer, over all of it: made again whenever the buffer is. */
+static cx_status ensure_edge_texels(gpu_renderer *r, VkDeviceSize needed_bytes, cx_diag *d)
+{
+    const vk_context *ctx = r->ctx;
+    gpu_targets *t = r->targets;
+    if (t->edge_texels && t->bound)
+        return CX_OK;
+    if (t->edge_texels)
+        vkDestroyBufferView(ctx->device, t->edge_texels, NULL);
+    t->edge_texels = VK_NULL_HANDLE;
+    const VkDeviceSize texel = 4 * sizeof(float);
+    VkDeviceSize most = (VkDeviceSize)ctx->properties.limits.maxTexelBufferElements * texel;
+    if (needed_bytes > most)
+        return diag_fail(d, CX_RUNTIME,
+                         "the frame's %llu sweep edges exceed the device's texel buffer limit "
+                         "of %u texels",
+                         (unsigned long long)(needed_bytes / texel / 2),
+                         ctx->properties.limits.maxTexelBufferElements);
+    VkDeviceSize range = t->buffers[GPU_BINDING_EDGES].size_bytes / texel * texel;
+    VkBufferViewCreateInfo info = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
+                                   .buffer = t->buffers[GPU_BINDING_EDGES].buffer,
+                                   .format = VK_FORMAT_R32G32B32A32_SFLOAT,
+                                   .range = range < most ? range : most};
+    return vk_check(vkCreateBufferView(ctx->device, &info, NULL, &t->edge_texels),
+                    "vkCreateBufferView", d);
 }
 
 static cx_status check_target_format(const vk_context *ctx, cx_diag *d)
@@ -134,7 +164,7 @@ static cx_status create_targets(gpu_renderer *r, cx_diag *d)
     if (vk_check(vkCreateQueryPool(ctx->device, &queries, NULL, &t->queries),
                  "vkCreateQueryPool", d) != CX_OK)
         return d->status;
-    for (int k = 0; k < GPU_BINDING_COUNT; k++)
+    for (int k = 0; k < GPU_BUFFER_COUNT; k++)
         if (ensure_buffer(r, k, 16, d) != CX_OK)
             return d->status;
     return CX_OK;
@@ -192,7 +222,9 @@ void gpu_renderer_destroy(gpu_renderer *r)
         if (t->queries)
             vkDestroyQueryPool(ctx->device, t->queries, NULL);
         vk_buffer_destroy(ctx, &t->readback);
-        for (int k = GPU_BINDING_COUNT - 1; k >= 0; k--)
+        if (t->edge_texels)
+            vkDestroyBufferView(ctx->device, t->edge_texels, NULL);
+        for (int k = GPU_BUFFER_COUNT - 1; k >= 0; k--)
             vk_buffer_destroy(ctx, &t->buffers[k]);
         if (t->view)
             vkDestroyImageView(ctx->device, t->view, NULL);
@@ -219,7 +251,7 @@ void gpu_image_free(gpu_image *img)
 static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_plan *plan,
                         cx_diag *d)
 {
-    const VkDeviceSize sizes[GPU_BINDING_COUNT] = {
+    const VkDeviceSize sizes[GPU_BUFFER_COUNT] = {
         [GPU_BINDING_VERTICES] = (VkDeviceSize)plan->vertex_count * sizeof(gpu_vertex),
         [GPU_BINDING_BEAMS] = (VkDeviceSize)plan->beam_count * sizeof(gpu_beam),
         [GPU_BINDING_BATCHES] = (VkDeviceSize)plan->batch_count * sizeof(gpu_batch),
@@ -232,15 +264,17 @@ static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_p
         [GPU_BINDING_COUNTERS] = GPU_COUNTER_COUNT * sizeof(uint32_t),
         [GPU_BINDING_EDGES] = (VkDeviceSize)plan->hull_count * 4 * sizeof(float),
     };
-    for (int k = 0; k < GPU_BINDING_COUNT; k++)
+    for (int k = 0; k < GPU_BUFFER_COUNT; k++)
         if (ensure_buffer(r, k, sizes[k], d) != CX_OK)
             return d->status;
     gpu_targets *t = r->targets;
+    if (ensure_edge_texels(r, sizes[GPU_BINDING_EDGES], d) != CX_OK)
+        return d->status;
     if (!t->bound) {
-        VkBuffer handles[GPU_BINDING_COUNT];
-        for (int k = 0; k < GPU_BINDING_COUNT; k++)
+        VkBuffer handles[GPU_BUFFER_COUNT];
+        for (int k = 0; k < GPU_BUFFER_COUNT; k++)
             handles[k] = t->buffers[k].buffer;
-        gpu_pipelines_bind(r->ctx, r->pipelines, handles);
+        gpu_pipelines_bind(r->ctx, r->pipelines, handles, t->edge_texels);
         t->bound = true;
     }
     gpu_plan_fill(desc, plan, t->buffers[GPU_BINDING_VERTICES].mapped,
