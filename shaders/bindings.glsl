@@ -32,6 +32,10 @@ layout(std430, set = 0, binding = GPU_BINDING_COUNTERS) BINDINGS_ACCESS buffer C
 };
 layout(std430, set = 0, binding = GPU_BINDING_EDGES) BINDINGS_ACCESS buffer Edges { vec4 edges[]; };
 layout(set = 0, binding = GPU_BINDING_EDGE_TEXELS) uniform samplerBuffer edge_texels;
+layout(set = 0, binding = GPU_BINDING_PLANE_TEXELS) uniform samplerBuffer plane_texels;
+
+// Plane vertex i, through the texel view (passes after project.comp).
+vec2 plane_vertex(uint i) { return texelFetch(plane_texels, int(i)).xy; }
 
 layout(push_constant) uniform Push { gpu_push pc; };
 

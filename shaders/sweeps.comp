@@ -21,8 +21,8 @@ layout(local_size_x = GPU_WORKGROUP_SIZE) in;
 
 uint g_pa, g_pb;
 vec2 g_origin;
-#define SWEEP_VERTEX_A(i) (plane[g_pa + (i)] - g_origin)
-#define SWEEP_VERTEX_B(i) (plane[g_pb + (i)] - g_origin)
+#define SWEEP_VERTEX_A(i) (plane_vertex(g_pa + (i)) - g_origin)
+#define SWEEP_VERTEX_B(i) (plane_vertex(g_pb + (i)) - g_origin)
 #include "sweep.glsl"
 
 // The batch whose records include r (batches are in record order).
@@ -40,16 +40,16 @@ uint first_instance(uint r) { return pc.mode == GPU_MODE_BLEND ? r * pc.blend_k 
 
 // Point m of P_a ∪ P_b (m < 2n), relative to g_origin: one load, from a chosen index (a CPU
 // device would load both sides of a choice between two loads).
-vec2 sweep_point(uint m, uint n) { return plane[m < n ? g_pa + m : g_pb + (m - n)] - g_origin; }
+vec2 sweep_point(uint m, uint n) { return plane_vertex(m < n ? g_pa + m : g_pb + (m - n)) - g_origin; }
 
 // Signed area and size of polygon buffer[first ..], relative to its vertex 0.
 vec2 polygon_area_extent(uint first, uint n, bool hull)
 {
-    vec2 p0 = hull ? hulls[first] : plane[first];
+    vec2 p0 = hull ? hulls[first] : plane_vertex(first);
     float area = 0.0, ext = 0.0;
     for (uint i = 1u; i + 1u < n; i++) {
-        vec2 a = (hull ? hulls[first + i] : plane[first + i]) - p0;
-        vec2 b = (hull ? hulls[first + i + 1u] : plane[first + i + 1u]) - p0;
+        vec2 a = (hull ? hulls[first + i] : plane_vertex(first + i)) - p0;
+        vec2 b = (hull ? hulls[first + i + 1u] : plane_vertex(first + i + 1u)) - p0;
         area += sweep_cross2(a, b);
         ext = max(ext, max(max(abs(a.x), abs(a.y)), max(abs(b.x), abs(b.y))));
     }
@@ -143,9 +143,9 @@ uint fan_vertices(uint n) { return n >= 3u ? n : 0u; }
 // GPU_EXACT_MAX_PIXELS pixels.
 bool small_pair(uint pa, uint pb, uint n)
 {
-    vec2 origin = plane[pa], lo = vec2(0.0), hi = vec2(0.0);
+    vec2 origin = plane_vertex(pa), lo = vec2(0.0), hi = vec2(0.0);
     for (uint i = 0u; i < n; i++) {
-        vec2 qa = plane[pa + i] - origin, qb = plane[pb + i] - origin;
+        vec2 qa = plane_vertex(pa + i) - origin, qb = plane_vertex(pb + i) - origin;
         lo = min(lo, min(qa, qb));
         hi = max(hi, max(qa, qb));
     }
@@ -205,7 +205,7 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
     gpu_beam beam = beams[b.beam_first + s];
     uint v = b.vertex_count;
     g_pa = g_pb = rec.poly_a = rec.poly_b = b.plane_first + (s + 1u) * v;
-    g_origin = rec.origin = plane[g_pa];
+    g_origin = rec.origin = plane_vertex(g_pa);
     rec.colour_a = vec4(beam.colour.rgb, 0.0);
     vec2 ae = polygon_area_extent(g_pa, v, false);
     float area = abs(ae.x);
@@ -321,7 +321,7 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
     uint v = b.vertex_count, last = b.sample_count;
     g_pa = rec.poly_a = b.plane_first + j * v;
     g_pb = rec.poly_b = g_pa + v;
-    g_origin = rec.origin = plane[j > 0u ? g_pa : g_pb];
+    g_origin = rec.origin = plane_vertex(j > 0u ? g_pa : g_pb);
     vec4 a = j > 0u ? beams[b.beam_first + j - 1u].colour : vec4(0.0);
     vec4 c = j < last ? beams[b.beam_first + j].colour : vec4(0.0);
     rec.colour_a = vec4(a.rgb, 0.0);

@@ -70,8 +70,8 @@ cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int poin
                                cx_diag *d);
 void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p);
 /* Points the descriptor set at the storage buffers, one per GPU_BINDING_* below
- * GPU_BUFFER_COUNT, and at the edges' texel view. */
+ * GPU_BUFFER_COUNT, and at the texel views, one per GPU_BINDING_*_TEXELS. */
 void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer *buffers,
-                        VkBufferView edge_texels);
+                        const VkBufferView *texel_views);
 
 #endif

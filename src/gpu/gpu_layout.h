@@ -29,11 +29,13 @@
 #define GPU_BINDING_EDGES 10      /* vec4[]: analytic sweeps' edges (sweep_edge: k, g), 2 per edge,
                                    * at the record's hull_first (a hull has room for 2n points) */
 #define GPU_BUFFER_COUNT 11       /* the storage buffers above, one per binding */
-/* The edges buffer again, as a uniform texel buffer (RGBA32F, one texel per vec4) for the
- * fragment shader: a CPU device loads a storage buffer lane by lane, each component behind a
- * branch, and texels as one gather. */
-#define GPU_BINDING_EDGE_TEXELS 11
-#define GPU_BINDING_COUNT 12
+/* Buffers again, as uniform texel buffers, for the shaders that only read them once an earlier
+ * pass has written them: a CPU device loads a storage buffer lane by lane, each component
+ * behind a branch, and texels as one gather. */
+#define GPU_BINDING_EDGE_TEXELS 11  /* the edges, RGBA32F: one texel per vec4 */
+#define GPU_BINDING_PLANE_TEXELS 12 /* the plane vertices, RG32F: one texel per vec2 */
+#define GPU_BINDING_COUNT 13
+#define GPU_TEXEL_VIEW_COUNT (GPU_BINDING_COUNT - GPU_BUFFER_COUNT)
 
 /* Counters: records with a focus side (zero area: its flux spread over the hull or splatted
  * into one pixel, DESIGN §7). */

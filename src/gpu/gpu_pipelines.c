@@ -26,11 +26,12 @@ static cx_status create_set_layout(const vk_context *ctx, gpu_pipelines *p, cx_d
                                                          VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                                      .descriptorCount = 1,
                                                      .stageFlags = ALL_STAGES};
-    bindings[GPU_BINDING_EDGE_TEXELS] =
-        (VkDescriptorSetLayoutBinding){.binding = GPU_BINDING_EDGE_TEXELS,
-                                       .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                                       .descriptorCount = 1,
-                                       .stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT};
+    for (uint32_t k = GPU_BUFFER_COUNT; k < GPU_BINDING_COUNT; k++)
+        bindings[k] = (VkDescriptorSetLayoutBinding){.binding = k,
+                                                     .descriptorType =
+                                                         VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                                     .descriptorCount = 1,
+                                                     .stageFlags = ALL_STAGES};
     VkDescriptorSetLayoutCreateInfo info = {
         .sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
         .bindingCount = GPU_BINDING_COUNT,
@@ -51,7 +52,8 @@ static cx_status create_set_layout(const vk_context *ctx, gpu_pipelines *p, cx_d
 static cx_status create_set(const vk_context *ctx, gpu_pipelines *p, cx_diag *d)
 {
     VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, GPU_BUFFER_COUNT},
-                                    {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1}};
+                                    {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                     GPU_TEXEL_VIEW_COUNT}};
     VkDescriptorPoolCreateInfo pool = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
                                        .maxSets = 1,
                                        .poolSizeCount = 2,
@@ -226,7 +228,7 @@ void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p)
 }
 
 void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer *buffers,
-                        VkBufferView edge_texels)
+                        const VkBufferView *texel_views)
 {
     VkDescriptorBufferInfo infos[GPU_BUFFER_COUNT];
     VkWriteDescriptorSet writes[GPU_BINDING_COUNT];
@@ -239,12 +241,13 @@ void gpu_pipelines_bind(const vk_context *ctx, gpu_pipelines *p, const VkBuffer 
                                            .descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                            .pBufferInfo = &infos[k]};
     }
-    writes[GPU_BINDING_EDGE_TEXELS] =
-        (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
-                               .dstSet = p->set,
-                               .dstBinding = GPU_BINDING_EDGE_TEXELS,
-                               .descriptorCount = 1,
-                               .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                               .pTexelBufferView = &edge_texels};
+    for (uint32_t k = GPU_BUFFER_COUNT; k < GPU_BINDING_COUNT; k++)
+        writes[k] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
+                                           .dstSet = p->set,
+                                           .dstBinding = k,
+                                           .descriptorCount = 1,
+                                           .descriptorType =
+                                               VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                           .pTexelBufferView = &texel_views[k - GPU_BUFFER_COUNT]};
     vkUpdateDescriptorSets(ctx->device, GPU_BINDING_COUNT, writes, 0, NULL);
 }

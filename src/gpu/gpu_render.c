@@ -20,7 +20,7 @@ typedef struct gpu_targets {
     VkImage image;              /* the target, one sample per pixel: what is read back */
     VkDeviceMemory image_memory;
     VkImageView view;
-    VkBufferView edge_texels; /* the edges buffer's texel view (GPU_BINDING_EDGE_TEXELS) */
+    VkBufferView texel_views[GPU_TEXEL_VIEW_COUNT]; /* GPU_BINDING_*_TEXELS, in order */
     VkQueryPool queries;
     bool bound; /* the descriptor set points at the current buffers */
 } gpu_targets;
@@ -28,6 +28,18 @@ typedef struct gpu_targets {
 static const char *const buffer_names[GPU_BUFFER_COUNT] = {
     "vertices", "beams", "batches", "plane vertices", "sweeps", "hulls", "draws", "shadow",
     "draws per pixel", "counters", "edges"};
+
+/* The texel views (GPU_BINDING_*_TEXELS): the buffer each shows, and its texel format. */
+static const struct {
+    int buffer;
+    VkFormat format;
+    VkDeviceSize texel_bytes;
+} texel_views[GPU_TEXEL_VIEW_COUNT] = {
+    [GPU_BINDING_EDGE_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_EDGES,
+                                                    VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+    [GPU_BINDING_PLANE_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_PLANE, VK_FORMAT_R32G32_SFLOAT,
+                                                     8},
+};
 
 static double now_ms(void)
 {
@@ -56,8 +68,9 @@ static cx_status ensure_buffer(gpu_renderer *r, int binding, VkDeviceSize size_b
     VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     if (binding == GPU_BINDING_DRAWS || binding == GPU_BINDING_DRAWS_PIXEL)
         usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
-    if (binding == GPU_BINDING_EDGES)
-        usage |= VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    for (int k = 0; k < GPU_TEXEL_VIEW_COUNT; k++)
+        if (binding == texel_views[k].buffer)
+            usage |= VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
     vk_buffer_desc desc = {.size_bytes = size_bytes + size_bytes / 2,
                            .usage = usage,
                            .host_visible = uploaded(binding),
@@ -65,31 +78,51 @@ static cx_status ensure_buffer(gpu_renderer *r, int binding, VkDeviceSize size_b
     return vk_buffer_create(r->ctx, &desc, b, d);
 }
 
-/* The texel view of the edges buffer, over all of it: made again whenever the buffer is. */
-static cx_status ensure_edge_texels(gpu_renderer *r, VkDeviceSize needed_bytes, cx_diag *d)
+static cx_status check_texel_formats(const vk_context *ctx, cx_diag *d)
+{
+    for (int k = 0; k < GPU_TEXEL_VIEW_COUNT; k++) {
+        VkFormatProperties props;
+        vkGetPhysicalDeviceFormatProperties(ctx->physical, texel_views[k].format, &props);
+        if (!(props.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT))
+            return diag_fail(d, CX_RUNTIME,
+                             "Vulkan device '%s' cannot read format %d from texel buffers",
+                             ctx->properties.deviceName, (int)texel_views[k].format);
+    }
+    return CX_OK;
+}
+
+/* The texel views over the whole of their buffers, made again whenever a buffer is (sizes: the
+ * bytes the frame needs of each buffer). */
+static cx_status ensure_texel_views(gpu_renderer *r, const VkDeviceSize *sizes, cx_diag *d)
 {
     const vk_context *ctx = r->ctx;
     gpu_targets *t = r->targets;
-    if (t->edge_texels && t->bound)
+    if (t->bound)
         return CX_OK;
-    if (t->edge_texels)
-        vkDestroyBufferView(ctx->device, t->edge_texels, NULL);
-    t->edge_texels = VK_NULL_HANDLE;
-    const VkDeviceSize texel = 4 * sizeof(float);
-    VkDeviceSize most = (VkDeviceSize)ctx->properties.limits.maxTexelBufferElements * texel;
-    if (needed_bytes > most)
-        return diag_fail(d, CX_RUNTIME,
-                         "the frame's %llu sweep edges exceed the device's texel buffer limit "
-                         "of %u texels",
-                         (unsigned long long)(needed_bytes / texel / 2),
-                         ctx->properties.limits.maxTexelBufferElements);
-    VkDeviceSize range = t->buffers[GPU_BINDING_EDGES].size_bytes / texel * texel;
-    VkBufferViewCreateInfo info = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
-                                   .buffer = t->buffers[GPU_BINDING_EDGES].buffer,
-                                   .format = VK_FORMAT_R32G32B32A32_SFLOAT,
-                                   .range = range < most ? range : most};
-    return vk_check(vkCreateBufferView(ctx->device, &info, NULL, &t->edge_texels),
-                    "vkCreateBufferView", d);
+    for (int k = 0; k < GPU_TEXEL_VIEW_COUNT; k++) {
+        if (t->texel_views[k])
+            vkDestroyBufferView(ctx->device, t->texel_views[k], NULL);
+        t->texel_views[k] = VK_NULL_HANDLE;
+        const vk_buffer *b = &t->buffers[texel_views[k].buffer];
+        VkDeviceSize texel = texel_views[k].texel_bytes;
+        VkDeviceSize most = (VkDeviceSize)ctx->properties.limits.maxTexelBufferElements * texel;
+        if (sizes[texel_views[k].buffer] > most)
+            return diag_fail(d, CX_RUNTIME,
+                             "the frame's %s need %llu texels, over the device's texel buffer "
+                             "limit of %u",
+                             buffer_names[texel_views[k].buffer],
+                             (unsigned long long)(sizes[texel_views[k].buffer] / texel),
+                             ctx->properties.limits.maxTexelBufferElements);
+        VkDeviceSize range = b->size_bytes / texel * texel;
+        VkBufferViewCreateInfo info = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
+                                       .buffer = b->buffer,
+                                       .format = texel_views[k].format,
+                                       .range = range < most ? range : most};
+        if (vk_check(vkCreateBufferView(ctx->device, &info, NULL, &t->texel_views[k]),
+                     "vkCreateBufferView", d) != CX_OK)
+            return d->status;
+    }
+    return CX_OK;
 }
 
 static cx_status check_target_format(const vk_context *ctx, cx_diag *d)
@@ -149,7 +182,8 @@ static cx_status create_targets(gpu_renderer *r, cx_diag *d)
 {
     const vk_context *ctx = r->ctx;
     gpu_targets *t = r->targets;
-    if (check_target_format(ctx, d) != CX_OK || create_target_image(r, d) != CX_OK)
+    if (check_target_format(ctx, d) != CX_OK || check_texel_formats(ctx, d) != CX_OK ||
+        create_target_image(r, d) != CX_OK)
         return d->status;
     vk_buffer_desc readback = {.size_bytes = (VkDeviceSize)r->width * (VkDeviceSize)r->height *
                                              4 * sizeof(float),
@@ -222,8 +256,9 @@ void gpu_renderer_destroy(gpu_renderer *r)
         if (t->queries)
             vkDestroyQueryPool(ctx->device, t->queries, NULL);
         vk_buffer_destroy(ctx, &t->readback);
-        if (t->edge_texels)
-            vkDestroyBufferView(ctx->device, t->edge_texels, NULL);
+        for (int k = 0; k < GPU_TEXEL_VIEW_COUNT; k++)
+            if (t->texel_views[k])
+                vkDestroyBufferView(ctx->device, t->texel_views[k], NULL);
         for (int k = GPU_BUFFER_COUNT - 1; k >= 0; k--)
             vk_buffer_destroy(ctx, &t->buffers[k]);
         if (t->view)
@@ -268,13 +303,13 @@ static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_p
         if (ensure_buffer(r, k, sizes[k], d) != CX_OK)
             return d->status;
     gpu_targets *t = r->targets;
-    if (ensure_edge_texels(r, sizes[GPU_BINDING_EDGES], d) != CX_OK)
+    if (ensure_texel_views(r, sizes, d) != CX_OK)
         return d->status;
     if (!t->bound) {
         VkBuffer handles[GPU_BUFFER_COUNT];
         for (int k = 0; k < GPU_BUFFER_COUNT; k++)
             handles[k] = t->buffers[k].buffer;
-        gpu_pipelines_bind(r->ctx, r->pipelines, handles, t->edge_texels);
+        gpu_pipelines_bind(r->ctx, r->pipelines, handles, t->texel_views);
         t->bound = true;
     }
     gpu_plan_fill(desc, plan, t->buffers[GPU_BINDING_VERTICES].mapped,
@@ -346,14 +381,17 @@ static void record_compute(const gpu_renderer *r, VkCommandBuffer cmd, const gpu
                        VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT |
                            VK_SHADER_STAGE_FRAGMENT_BIT,
                        0, sizeof *push, push);
+    /* Later passes read what earlier ones wrote as storage, and some of it as texels. */
+    const VkAccessFlags2 reads = VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
+                                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
     dispatch(r, cmd, p->project, plan->vertex_count);
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, reads);
     dispatch(r, cmd, p->sweeps, plan->sweep_count);
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
                    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-               VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+               VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | reads);
 }
 
 static void to_attachment(VkCommandBuffer cmd, VkImage image)
