@@ -33,9 +33,53 @@ layout(std430, set = 0, binding = GPU_BINDING_COUNTERS) BINDINGS_ACCESS buffer C
 layout(std430, set = 0, binding = GPU_BINDING_EDGES) BINDINGS_ACCESS buffer Edges { vec4 edges[]; };
 layout(set = 0, binding = GPU_BINDING_EDGE_TEXELS) uniform samplerBuffer edge_texels;
 layout(set = 0, binding = GPU_BINDING_PLANE_TEXELS) uniform samplerBuffer plane_texels;
+layout(set = 0, binding = GPU_BINDING_HULL_TEXELS) uniform samplerBuffer hull_texels;
+layout(set = 0, binding = GPU_BINDING_SWEEP_TEXELS) uniform usamplerBuffer sweep_texels;
+layout(set = 0, binding = GPU_BINDING_BATCH_TEXELS) uniform usamplerBuffer batch_texels;
+layout(set = 0, binding = GPU_BINDING_BEAM_TEXELS) uniform samplerBuffer beam_texels;
+layout(set = 0, binding = GPU_BINDING_VERTEX_TEXELS) uniform usamplerBuffer vertex_texels;
 
-// Plane vertex i, through the texel view (passes after project.comp).
+// Reads through the texel views, for the passes after the one that writes a buffer (the CPU
+// writes the inputs before the frame). A field a shader does not use is not fetched.
 vec2 plane_vertex(uint i) { return texelFetch(plane_texels, int(i)).xy; }
+vec2 hull_vertex(uint i) { return texelFetch(hull_texels, int(i)).xy; }
+
+gpu_sweep sweep_record(uint r)
+{
+    int at = 5 * int(r);
+    gpu_sweep s;
+    s.colour_a = uintBitsToFloat(texelFetch(sweep_texels, at));
+    s.colour_b = uintBitsToFloat(texelFetch(sweep_texels, at + 1));
+    vec4 place = uintBitsToFloat(texelFetch(sweep_texels, at + 2));
+    s.origin = place.xy;
+    s.spread = place.zw;
+    uvec4 polygon = texelFetch(sweep_texels, at + 3);
+    s.poly_a = polygon.x;
+    s.poly_b = polygon.y;
+    s.vertex_count = polygon.z;
+    s.kind = polygon.w;
+    uvec4 hull = texelFetch(sweep_texels, at + 4);
+    s.hull_first = hull.x;
+    s.hull_count = hull.y;
+    s.exact = hull.z;
+    s.orientation = uintBitsToFloat(hull.w);
+    return s;
+}
+
+gpu_batch batch_record(uint b)
+{
+    uvec4 lo = texelFetch(batch_texels, 2 * int(b)), hi = texelFetch(batch_texels, 2 * int(b) + 1);
+    return gpu_batch(lo.x, lo.y, lo.z, lo.w, hi.x, hi.y, hi.z, hi.w);
+}
+
+// Batch b's sweep_first alone (one fetch).
+uint batch_sweep_first(uint b) { return texelFetch(batch_texels, 2 * int(b) + 1).y; }
+
+vec4 beam_colour(uint b) { return texelFetch(beam_texels, 2 * int(b)); }
+vec3 beam_dir(uint b) { return texelFetch(beam_texels, 2 * int(b) + 1).xyz; }
+
+vec3 vertex_origin(uint i) { return uintBitsToFloat(texelFetch(vertex_texels, int(i)).xyz); }
+uint vertex_batch(uint i) { return texelFetch(vertex_texels, int(i)).w; }
 
 layout(push_constant) uniform Push { gpu_push pc; };
 

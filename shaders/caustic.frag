@@ -21,8 +21,8 @@ layout(location = 0) out vec4 out_colour;
 
 uint g_pa, g_pb, g_edges;
 vec2 g_origin;
-#define SWEEP_VERTEX_A(i) (plane[g_pa + (i)] - g_origin)
-#define SWEEP_VERTEX_B(i) (plane[g_pb + (i)] - g_origin)
+#define SWEEP_VERTEX_A(i) (plane_vertex(g_pa + (i)) - g_origin)
+#define SWEEP_VERTEX_B(i) (plane_vertex(g_pb + (i)) - g_origin)
 // The edges the compute pass formed for this sweep (sweeps.comp, write_edges), through their
 // texel view (bindings.glsl).
 #define SWEEP_EDGE(i)                                                                              \
@@ -38,7 +38,7 @@ vec2 g_origin;
 // two flat polygons of small or still sweeps.
 void main()
 {
-    gpu_sweep rec = sweeps[v_record];
+    gpu_sweep rec = sweep_record(v_record);
     g_pa = rec.poly_a;
     g_pb = rec.poly_b;
     g_origin = rec.origin;

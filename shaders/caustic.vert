@@ -20,9 +20,9 @@ layout(location = 5) flat out uvec4 v_fields;
 // Corner c (0..3, counter-clockwise) of the box of lerp(a, b, t) grown by GPU_BOX_GROWTH pixels.
 vec2 grown_box_corner(gpu_sweep rec, float t, uint c)
 {
-    vec2 lo = mix(plane[rec.poly_a], plane[rec.poly_b], t), hi = lo;
+    vec2 lo = mix(plane_vertex(rec.poly_a), plane_vertex(rec.poly_b), t), hi = lo;
     for (uint i = 1u; i < rec.vertex_count; i++) {
-        vec2 q = mix(plane[rec.poly_a + i], plane[rec.poly_b + i], t);
+        vec2 q = mix(plane_vertex(rec.poly_a + i), plane_vertex(rec.poly_b + i), t);
         lo = min(lo, q);
         hi = max(hi, q);
     }
@@ -37,17 +37,18 @@ void main()
     uint instance = uint(gl_InstanceIndex);
     bool blend = pc.mode == GPU_MODE_BLEND;
     uint record = blend ? instance / pc.blend_k : instance;
-    gpu_sweep rec = sweeps[record];
+    gpu_sweep rec = sweep_record(record);
     uint index = uint(gl_VertexIndex);
     vec2 p;
     float t = 0.0;
     if (rec.kind != GPU_SWEEP_POLY) {
-        p = hulls[rec.hull_first + index]; // grown already where jittered (sweeps.comp)
+        p = hull_vertex(rec.hull_first + index); // grown already where jittered (sweeps.comp)
     } else {
         if (blend && rec.poly_a != rec.poly_b)
             t = (float(instance % pc.blend_k) + 0.5) / float(pc.blend_k);
         p = rec.exact == 1u ? grown_box_corner(rec, t, index)
-                            : mix(plane[rec.poly_a + index], plane[rec.poly_b + index], t);
+                            : mix(plane_vertex(rec.poly_a + index),
+                                  plane_vertex(rec.poly_b + index), t);
     }
     v_record = record;
     v_t = t;

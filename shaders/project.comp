@@ -15,8 +15,8 @@ layout(local_size_x = GPU_WORKGROUP_SIZE) in;
 // only beams that reach the plane.
 vec2 project_ray(uint index, uint beam)
 {
-    vec3 o = vertices[index].origin;
-    vec3 dir = beams[beam].dir.xyz;
+    vec3 o = vertex_origin(index);
+    vec3 dir = beam_dir(beam);
     vec3 n = pc.plane_normal.xyz;
     float denom = dot(n, dir);
     float t = abs(denom) > 0.0 ? (pc.plane_normal.w - dot(n, o)) / denom : 0.0;
@@ -29,7 +29,7 @@ void main()
     uint index = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x *
                  GPU_WORKGROUP_SIZE;
     if (index >= pc.vertex_count) return;
-    gpu_batch b = batches[vertices[index].batch];
+    gpu_batch b = batch_record(vertex_batch(index));
     uint k = index - b.vertex_first, v = b.vertex_count;
     uint s = k / v, i = k % v;
     vec2 p = project_ray(index, b.beam_first + s);

@@ -31,7 +31,7 @@ uint find_batch(uint r)
     uint lo = 0u, hi = pc.batch_count - 1u;
     while (lo < hi) {
         uint mid = (lo + hi + 1u) / 2u;
-        if (batches[mid].sweep_first <= r) lo = mid; else hi = mid - 1u;
+        if (batch_sweep_first(mid) <= r) lo = mid; else hi = mid - 1u;
     }
     return lo;
 }
@@ -202,23 +202,23 @@ bool build_exact(inout gpu_sweep rec, uint n, vec2 flux)
 
 void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
 {
-    gpu_beam beam = beams[b.beam_first + s];
+    vec4 colour = beam_colour(b.beam_first + s); // rgb per unit flux; a: the flux
     uint v = b.vertex_count;
     g_pa = g_pb = rec.poly_a = rec.poly_b = b.plane_first + (s + 1u) * v;
     g_origin = rec.origin = plane_vertex(g_pa);
-    rec.colour_a = vec4(beam.colour.rgb, 0.0);
+    rec.colour_a = vec4(colour.rgb, 0.0);
     vec2 ae = polygon_area_extent(g_pa, v, false);
     float area = abs(ae.x);
     // Flat polygons are always deposited by exact pixel coverage (their colour is constant, so
     // that is their box-filtered image), unless too many-sided for the clipper or singular.
-    if (v <= GPU_SWEEP_MAX_VERTICES && build_exact(rec, v, vec2(beam.colour.a, 0.0))) {
+    if (v <= GPU_SWEEP_MAX_VERTICES && build_exact(rec, v, vec2(colour.a, 0.0))) {
         draws[r] = uvec4(4u, 1u, 0u, first_instance(r));
     } else if (area > GPU_SINGULAR_REL * ae.y * ae.y && area < 3.0e38 && !sub_pixel(v)) {
         rec.kind = GPU_SWEEP_POLY;
-        rec.colour_a.w = beam.colour.a / area;
+        rec.colour_a.w = colour.a / area;
         draws[r] = uvec4(fan_vertices(v), 1u, 0u, first_instance(r));
     } else {
-        uint h = splat_pixel(rec, v, vec2(beam.colour.a, 0.0));
+        uint h = splat_pixel(rec, v, vec2(colour.a, 0.0));
         draws[r] = uvec4(fan_vertices(h), 1u, 0u, first_instance(r));
     }
 }
@@ -322,8 +322,8 @@ void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
     g_pa = rec.poly_a = b.plane_first + j * v;
     g_pb = rec.poly_b = g_pa + v;
     g_origin = rec.origin = plane_vertex(j > 0u ? g_pa : g_pb);
-    vec4 a = j > 0u ? beams[b.beam_first + j - 1u].colour : vec4(0.0);
-    vec4 c = j < last ? beams[b.beam_first + j].colour : vec4(0.0);
+    vec4 a = j > 0u ? beam_colour(b.beam_first + j - 1u) : vec4(0.0);
+    vec4 c = j < last ? beam_colour(b.beam_first + j) : vec4(0.0);
     rec.colour_a = vec4(a.rgb, 0.0);
     rec.colour_b = vec4(c.rgb, 0.0);
     if (pc.mode == GPU_MODE_BLEND) {
@@ -417,7 +417,7 @@ void main()
     uint r = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x *
              GPU_WORKGROUP_SIZE;
     if (r >= pc.sweep_count) return;
-    gpu_batch b = batches[find_batch(r)];
+    gpu_batch b = batch_record(find_batch(r));
     uint j = r - b.sweep_first, v = b.vertex_count;
     gpu_sweep rec;
     rec.colour_a = rec.colour_b = vec4(0.0);

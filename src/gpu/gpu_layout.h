@@ -32,9 +32,17 @@
 /* Buffers again, as uniform texel buffers, for the shaders that only read them once an earlier
  * pass has written them: a CPU device loads a storage buffer lane by lane, each component
  * behind a branch, and texels as one gather. */
-#define GPU_BINDING_EDGE_TEXELS 11  /* the edges, RGBA32F: one texel per vec4 */
-#define GPU_BINDING_PLANE_TEXELS 12 /* the plane vertices, RG32F: one texel per vec2 */
-#define GPU_BINDING_COUNT 13
+#define GPU_BINDING_EDGE_TEXELS 11   /* the edges, RGBA32F: one texel per vec4 */
+#define GPU_BINDING_PLANE_TEXELS 12  /* the plane vertices, RG32F: one texel per vec2 */
+#define GPU_BINDING_HULL_TEXELS 13   /* the hulls, RG32F: one texel per vec2 */
+/* Records as RGBA32UI texels, floats by their bits (a float texel format need not keep the
+ * bits of a uint): gpu_sweep in 5 texels, gpu_batch in 2, gpu_vertex in 1; gpu_beam, all
+ * floats, as 2 RGBA32F texels. */
+#define GPU_BINDING_SWEEP_TEXELS 14
+#define GPU_BINDING_BATCH_TEXELS 15
+#define GPU_BINDING_BEAM_TEXELS 16
+#define GPU_BINDING_VERTEX_TEXELS 17
+#define GPU_BINDING_COUNT 18
 #define GPU_TEXEL_VIEW_COUNT (GPU_BINDING_COUNT - GPU_BUFFER_COUNT)
 
 /* Counters: records with a focus side (zero area: its flux spread over the hull or splatted
@@ -168,7 +176,7 @@ GPU_STRUCT_END(gpu_push)
 _Static_assert(sizeof(gpu_vertex) == 16, "gpu_vertex must match std430");
 _Static_assert(sizeof(gpu_beam) == 32, "gpu_beam must match std430");
 _Static_assert(sizeof(gpu_batch) == 32, "gpu_batch must match std430");
-_Static_assert(sizeof(gpu_sweep) == 80, "gpu_sweep must match std430");
+_Static_assert(sizeof(gpu_sweep) == 80, "gpu_sweep must match std430 (and 5 texels)");
 _Static_assert(sizeof(gpu_push) == 116, "gpu_push must match std430");
 #endif
 

@@ -39,6 +39,15 @@ static const struct {
                                                     VK_FORMAT_R32G32B32A32_SFLOAT, 16},
     [GPU_BINDING_PLANE_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_PLANE, VK_FORMAT_R32G32_SFLOAT,
                                                      8},
+    [GPU_BINDING_HULL_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_HULLS, VK_FORMAT_R32G32_SFLOAT, 8},
+    [GPU_BINDING_SWEEP_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_SWEEPS,
+                                                     VK_FORMAT_R32G32B32A32_UINT, 16},
+    [GPU_BINDING_BATCH_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_BATCHES,
+                                                     VK_FORMAT_R32G32B32A32_UINT, 16},
+    [GPU_BINDING_BEAM_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_BEAMS,
+                                                    VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+    [GPU_BINDING_VERTEX_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_VERTICES,
+                                                      VK_FORMAT_R32G32B32A32_UINT, 16},
 };
 
 static double now_ms(void)
