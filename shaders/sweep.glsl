@@ -370,12 +370,13 @@ void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, flo
         live = true;
         vec4 c0 = e.k.x + e.g.x * xs + e.g.z * ys, c1 = e.k.y + e.g.y * xs + e.g.w * ys;
         float c2 = e.k.z;
-        // sweep_roots
+        // sweep_roots; c2 is the edge's alone (not the point's), so its reciprocal serves all
+        // four (where |q| < |c2|, |q / c2| < 1 and the product cannot overflow)
         vec4 disc = c1 * c1 - 4.0 * c2 * c0;
         vec4 sgn = mix(vec4(-1.0), vec4(1.0), greaterThanEqual(c1, vec4(0.0)));
         vec4 q = -0.5 * (c1 + sgn * sqrt(max(disc, vec4(0.0))));
         bvec4 real = greaterThanEqual(disc, vec4(0.0));
-        vec4 ru = mix(vec4(2.0), q / c2, sweep_and4(real, lessThan(abs(q), vec4(abs(c2)))));
+        vec4 ru = mix(vec4(2.0), q * (1.0 / c2), sweep_and4(real, lessThan(abs(q), vec4(abs(c2)))));
         vec4 rv = mix(vec4(2.0), c0 / q, sweep_and4(real, lessThan(abs(c0), abs(q))));
         bvec4 in_u = sweep_and4(greaterThan(ru, vec4(0.0)), lessThan(ru, vec4(1.0)));
         bvec4 in_v = sweep_and4(greaterThan(rv, vec4(0.0)), lessThan(rv, vec4(1.0)));
