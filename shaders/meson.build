@@ -5,6 +5,7 @@ fs = import('fs')
 shader_sources = [
   'project.comp',
   'sweeps.comp',
+  'compact.comp',
   'caustic.vert',
   'caustic.frag',
   'fill.frag',

@@ -444,14 +444,14 @@ void main()
     sweeps[r] = rec;
     if (rec.kind == GPU_SWEEP_HULL && rec.spread != vec2(0.0))
         atomicAdd(counters[GPU_COUNTER_FOCUS], 1u);
-    // Three lists over the records, each record in one: those deposited by exact pixel coverage
-    // (drawn by the per-pixel pipeline), those whose polygon flips (draws from sweep_count on,
-    // drawn by the variant that tests both orientations), and the rest, evaluated at points of
-    // the pixel. Each record's slot in the other lists draws no instance.
-    uvec4 args = draws[r], none = uvec4(args.x, 0u, args.zw);
+    // Three lists over the records, each record in at most one: those deposited by exact pixel
+    // coverage (drawn by the per-pixel pipeline), those whose polygon flips (drawn by the
+    // variant that tests both orientations), and the rest, evaluated at points of the pixel.
+    // The list goes in the command's firstVertex, for compact.comp.
+    uvec4 args = draws[r];
     bool per_pixel = rec.kind == GPU_SWEEP_EXACT || (rec.kind == GPU_SWEEP_POLY && rec.exact == 1u);
-    bool flipping = !per_pixel && flipping_record(rec);
-    draws_pixel[r] = per_pixel ? args : none;
-    draws[pc.sweep_count + r] = flipping ? args : none;
-    if (per_pixel || flipping) draws[r] = none;
+    draws[r].z = args.x < 3u || args.y == 0u ? GPU_LIST_NONE
+               : per_pixel                   ? GPU_LIST_PIXEL
+               : flipping_record(rec)        ? GPU_LIST_FLIP
+                                             : GPU_LIST_POINTS;
 }

@@ -231,6 +231,7 @@ static void write_stats_fields(json_writer *w, const render_opts *o, const rende
     json_kv_number(w, "extent_flux", r->frame.extent_flux);
     json_kv_number(w, "partial_flux", r->frame.partial_flux);
     json_kv_int(w, "draws", r->frame.draws);
+    json_kv_int(w, "draw_commands", r->frame.draw_commands);
     json_kv_int(w, "nonfinite_pixels", r->frame.nonfinite_pixels);
     json_kv_int(w, "focus_records", r->frame.focus_records);
     json_kv_number(w, "trace_wall_ms", r->trace_ms);

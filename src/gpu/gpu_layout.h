@@ -21,10 +21,14 @@
 #define GPU_BINDING_PLANE 3       /* vec2[]: projected polygons, (S + 2) · V per batch */
 #define GPU_BINDING_SWEEPS 4      /* gpu_sweep[]: one record per draw */
 #define GPU_BINDING_HULLS 5       /* vec2[]: sweep hulls (analytic mode) */
-#define GPU_BINDING_DRAWS 6       /* VkDrawIndirectCommand[] as uvec4: the records shaded at points,
-                                   * then, from sweep_count on, those whose polygon flips */
+#define GPU_BINDING_DRAWS 6       /* VkDrawIndirectCommand[] as uvec4, 3 ranges of sweep_count:
+                                   * every record's command with its list in firstVertex
+                                   * (sweeps.comp), then the commands that draw the records
+                                   * shaded at points and those whose polygon flips, packed
+                                   * (compact.comp) */
 #define GPU_BINDING_SHADOW 7      /* vec2[]: the casters' shadow, a convex polygon (input) */
-#define GPU_BINDING_DRAWS_PIXEL 8 /* VkDrawIndirectCommand[]: the records shaded once per pixel */
+#define GPU_BINDING_DRAWS_PIXEL 8 /* VkDrawIndirectCommand[]: the commands that draw the records
+                                   * shaded once per pixel, packed */
 #define GPU_BINDING_COUNTERS 9    /* uint[GPU_COUNTER_COUNT]: what the compute pass counts */
 #define GPU_BINDING_EDGES 10      /* vec4[]: analytic sweeps' edges (sweep_edge: k, g), 2 per edge,
                                    * at the record's hull_first (a hull has room for 2n points) */
@@ -48,7 +52,18 @@
 /* Counters: records with a focus side (zero area: its flux spread over the hull or splatted
  * into one pixel, DESIGN §7). */
 #define GPU_COUNTER_FOCUS 0
+/* Then the commands of each draw list (GPU_COUNTER_DRAWS + GPU_LIST_*), which
+ * vkCmdDrawIndirectCount draws. */
+#define GPU_COUNTER_DRAWS 1
 #define GPU_COUNTER_COUNT 4
+
+/* The draw lists a record can be in (sweeps.comp, compact.comp): shaded at points of the pixel,
+ * shaded so by the variant that tests both orientations, shaded once per pixel; or none, when
+ * it draws nothing. */
+#define GPU_LIST_POINTS 0
+#define GPU_LIST_FLIP 1
+#define GPU_LIST_PIXEL 2
+#define GPU_LIST_NONE 3
 
 #define GPU_WORKGROUP_SIZE 64
 

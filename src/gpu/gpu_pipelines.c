@@ -12,6 +12,7 @@
 #include "direct.vert.h"
 #include "fill.frag.h"
 #include "project.comp.h"
+#include "compact.comp.h"
 #include "sweeps.comp.h"
 
 #define ALL_STAGES \
@@ -193,6 +194,8 @@ cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int poin
                        &p->project, d) != CX_OK ||
         create_compute(ctx, p, sweeps_comp_spv, sizeof sweeps_comp_spv, "sweeps.comp",
                        &p->sweeps, d) != CX_OK ||
+        create_compute(ctx, p, compact_comp_spv, sizeof compact_comp_spv, "compact.comp",
+                       &p->compact, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), &spec, FAN,
                         "caustic", &p->caustic, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_flip_frag_spv), &spec, FAN,
@@ -213,7 +216,7 @@ void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p)
 {
     if (ctx->device) {
         VkPipeline pipelines[] = {p->direct,  p->fill,   p->caustic_pixel, p->caustic_flip,
-                                  p->caustic, p->sweeps, p->project};
+                                  p->caustic, p->compact, p->sweeps, p->project};
         for (size_t k = 0; k < sizeof pipelines / sizeof pipelines[0]; k++)
             if (pipelines[k])
                 vkDestroyPipeline(ctx->device, pipelines[k], NULL);

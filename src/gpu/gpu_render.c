@@ -75,7 +75,8 @@ static cx_status ensure_buffer(gpu_renderer *r, int binding, VkDeviceSize size_b
     vk_buffer_destroy(r->ctx, b);
     r->targets->bound = false;
     VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    if (binding == GPU_BINDING_DRAWS || binding == GPU_BINDING_DRAWS_PIXEL)
+    if (binding == GPU_BINDING_DRAWS || binding == GPU_BINDING_DRAWS_PIXEL ||
+        binding == GPU_BINDING_COUNTERS)
         usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
     for (int k = 0; k < GPU_TEXEL_VIEW_COUNT; k++)
         if (binding == texel_views[k].buffer)
@@ -302,12 +303,18 @@ static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_p
         [GPU_BINDING_PLANE] = (VkDeviceSize)plan->plane_count * 2 * sizeof(float),
         [GPU_BINDING_SWEEPS] = (VkDeviceSize)plan->sweep_count * sizeof(gpu_sweep),
         [GPU_BINDING_HULLS] = (VkDeviceSize)plan->hull_count * 2 * sizeof(float),
-        [GPU_BINDING_DRAWS] = (VkDeviceSize)plan->sweep_count * 2 * sizeof(VkDrawIndirectCommand),
+        [GPU_BINDING_DRAWS] = (VkDeviceSize)plan->sweep_count * 3 * sizeof(VkDrawIndirectCommand),
         [GPU_BINDING_SHADOW] = (VkDeviceSize)plan->shadow_count * 2 * sizeof(float),
         [GPU_BINDING_DRAWS_PIXEL] = (VkDeviceSize)plan->sweep_count * sizeof(VkDrawIndirectCommand),
         [GPU_BINDING_COUNTERS] = GPU_COUNTER_COUNT * sizeof(uint32_t),
         [GPU_BINDING_EDGES] = (VkDeviceSize)plan->hull_count * 4 * sizeof(float),
     };
+    uint32_t most_draws = r->ctx->properties.limits.maxDrawIndirectCount;
+    if (plan->sweep_count > (long)most_draws)
+        return diag_fail(d, CX_RUNTIME,
+                         "the frame's %ld draw records exceed the device's limit of %u per "
+                         "indirect draw",
+                         plan->sweep_count, most_draws);
     for (int k = 0; k < GPU_BUFFER_COUNT; k++)
         if (ensure_buffer(r, k, sizes[k], d) != CX_OK)
             return d->status;
@@ -398,6 +405,13 @@ static void record_compute(const gpu_renderer *r, VkCommandBuffer cmd, const gpu
                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, reads);
     dispatch(r, cmd, p->sweeps, plan->sweep_count);
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+               VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    if (plan->sweep_count > 0) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p->compact);
+        vkCmdDispatch(cmd, 1, 1, 1);
+    }
+    vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
                    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | reads);
@@ -444,22 +458,19 @@ static void record_raster(const gpu_renderer *r, VkCommandBuffer cmd, const gpu_
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->direct);
         vkCmdDraw(cmd, 3, 1, 0, 0);
     }
-    /* Three lists over the same records (sweeps.comp): those shaded at points of the pixel,
-     * those among them whose polygon flips, those shaded per pixel. */
+    /* The three packed lists (compact.comp), each as long as its counter says: the records
+     * shaded at points of the pixel, those whose polygon flips, those shaded per pixel. */
     const int lists[3] = {GPU_BINDING_DRAWS, GPU_BINDING_DRAWS, GPU_BINDING_DRAWS_PIXEL};
-    const long offsets[3] = {0, plan->sweep_count, 0};
+    const long offsets[3] = {plan->sweep_count, 2 * plan->sweep_count, 0};
     VkPipeline pipelines[3] = {p->caustic, p->caustic_flip, p->caustic_pixel};
-    long most = r->ctx->properties.limits.maxDrawIndirectCount;
-    for (int l = 0; l < 3; l++) {
+    VkBuffer counters = r->targets->buffers[GPU_BINDING_COUNTERS].buffer;
+    for (int l = 0; l < 3 && plan->sweep_count > 0; l++) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
                           desc->fill_only ? p->fill : pipelines[l]);
-        VkBuffer draws = r->targets->buffers[lists[l]].buffer;
-        for (long first = 0; first < plan->sweep_count; first += most) {
-            long count = plan->sweep_count - first < most ? plan->sweep_count - first : most;
-            vkCmdDrawIndirect(cmd, draws,
-                              (VkDeviceSize)(offsets[l] + first) * sizeof(VkDrawIndirectCommand),
-                              (uint32_t)count, sizeof(VkDrawIndirectCommand));
-        }
+        vkCmdDrawIndirectCount(cmd, r->targets->buffers[lists[l]].buffer,
+                               (VkDeviceSize)offsets[l] * sizeof(VkDrawIndirectCommand), counters,
+                               (VkDeviceSize)(GPU_COUNTER_DRAWS + l) * sizeof(uint32_t),
+                               (uint32_t)plan->sweep_count, sizeof(VkDrawIndirectCommand));
     }
     vkCmdEndRendering(cmd);
 }
@@ -592,9 +603,12 @@ static cx_status render(gpu_renderer *r, const gpu_frame_desc *desc, gpu_image *
     double t2 = now_ms();
     if (s == CX_OK)
         s = read_timestamps(r, &st, t2 - t1, d);
-    if (s == CX_OK) /* coherent memory, and the fence has been waited for */
-        st.focus_records = ((const uint32_t *)r->targets->buffers[GPU_BINDING_COUNTERS].mapped)
-            [GPU_COUNTER_FOCUS];
+    if (s == CX_OK) { /* coherent memory, and the fence has been waited for */
+        const uint32_t *counters = r->targets->buffers[GPU_BINDING_COUNTERS].mapped;
+        st.focus_records = counters[GPU_COUNTER_FOCUS];
+        for (int l = GPU_LIST_POINTS; l < GPU_LIST_NONE; l++)
+            st.draw_commands += counters[GPU_COUNTER_DRAWS + l];
+    }
     if (s == CX_OK && !keep)
         s = read_image(r, out, &st, d);
     st.readback_ms += now_ms() - t2;

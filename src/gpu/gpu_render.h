@@ -71,6 +71,7 @@ typedef struct gpu_frame_stats {
     double partial_flux;      /* ... and of those partly inside (energy checks bracket) */
     double direct_irradiance; /* E |cos θ| outside the shadow, 0 when off */
     long draws;               /* draw records (sweeps and flat polygons) */
+    long draw_commands;       /* indirect commands that drew them (runs instanced together) */
     long gpu_batches;         /* runs of samples reaching the plane */
     long nonfinite_pixels;    /* NaN or Inf found on read-back (set to 0 in the image) */
     long focus_records;       /* draws with a zero-area side, its flux spread flat (DESIGN §7) */

@@ -336,14 +336,17 @@ static cx_status pick_physical(const vk_context_desc *desc, vk_context *ctx, cx_
 
 static cx_status check_features(vk_context *ctx, cx_diag *d)
 {
+    VkPhysicalDeviceVulkan12Features f12 = {
+        .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     VkPhysicalDeviceVulkan13Features f13 = {
-        .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+        .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES, .pNext = &f12};
     VkPhysicalDeviceFeatures2 f = {.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2,
                                    .pNext = &f13};
     vkGetPhysicalDeviceFeatures2(ctx->physical, &f);
     const char *missing = !f13.dynamicRendering          ? "dynamicRendering"
                           : !f13.synchronization2        ? "synchronization2"
                           : !f13.maintenance4            ? "maintenance4"
+                          : !f12.drawIndirectCount       ? "drawIndirectCount"
                           : !f.features.multiDrawIndirect ? "multiDrawIndirect"
                           : !f.features.drawIndirectFirstInstance ? "drawIndirectFirstInstance"
                                                                   : NULL;
@@ -362,8 +365,12 @@ static cx_status create_device(vk_context *ctx, cx_diag *d)
                                      .queueFamilyIndex = ctx->queue_family,
                                      .queueCount = 1,
                                      .pQueuePriorities = &priority};
+    VkPhysicalDeviceVulkan12Features f12 = {
+        .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
+        .drawIndirectCount = VK_TRUE}; /* the packed draw lists (compact.comp) */
     VkPhysicalDeviceVulkan13Features f13 = {
         .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
+        .pNext = &f12,
         .dynamicRendering = VK_TRUE,
         .synchronization2 = VK_TRUE,
         .maintenance4 = VK_TRUE}; /* glslang's SPIR-V 1.6 states workgroup sizes as ids */
