@@ -159,9 +159,9 @@ static cx_status bench_one(const bench_opts *o, bench_state *b, const bench_case
         frame[k] = st.upload_ms + st.gpu_ms + st.readback_ms;
     }
     if (s == CX_OK)
-        printf("%-11s N=%-3d %8ld draws   gpu %9.3f ms (compute %7.3f, raster %8.3f)   "
+        printf("%-11s N=%-3d %5ld draws %5ld cmds  gpu %8.3f ms (compute %6.3f, raster %7.3f)  "
                "upload+gpu+readback %9.3f ms\n",
-               c->name, b->samples.count, st.draws, median(gpu, o->frames),
+               c->name, b->samples.count, st.draws, st.draw_commands, median(gpu, o->frames),
                median(compute, o->frames), median(raster, o->frames), median(frame, o->frames));
     free(ms);
     return s;
