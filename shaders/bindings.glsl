@@ -31,6 +31,9 @@ layout(std430, set = 0, binding = GPU_BINDING_COUNTERS) BINDINGS_ACCESS buffer C
     uint counters[];
 };
 layout(std430, set = 0, binding = GPU_BINDING_EDGES) BINDINGS_ACCESS buffer Edges { vec4 edges[]; };
+layout(std430, set = 0, binding = GPU_BINDING_DRAW_ORDER) BINDINGS_ACCESS buffer DrawOrder {
+    uint draw_order[];
+};
 layout(set = 0, binding = GPU_BINDING_EDGE_TEXELS) uniform samplerBuffer edge_texels;
 layout(set = 0, binding = GPU_BINDING_PLANE_TEXELS) uniform samplerBuffer plane_texels;
 layout(set = 0, binding = GPU_BINDING_HULL_TEXELS) uniform samplerBuffer hull_texels;
@@ -38,6 +41,7 @@ layout(set = 0, binding = GPU_BINDING_SWEEP_TEXELS) uniform usamplerBuffer sweep
 layout(set = 0, binding = GPU_BINDING_BATCH_TEXELS) uniform usamplerBuffer batch_texels;
 layout(set = 0, binding = GPU_BINDING_BEAM_TEXELS) uniform samplerBuffer beam_texels;
 layout(set = 0, binding = GPU_BINDING_VERTEX_TEXELS) uniform usamplerBuffer vertex_texels;
+layout(set = 0, binding = GPU_BINDING_ORDER_TEXELS) uniform usamplerBuffer order_texels;
 
 // Reads through the texel views, for the passes after the one that writes a buffer (the CPU
 // writes the inputs before the frame). A field a shader does not use is not fetched.
@@ -80,6 +84,9 @@ vec3 beam_dir(uint b) { return texelFetch(beam_texels, 2 * int(b) + 1).xyz; }
 
 vec3 vertex_origin(uint i) { return uintBitsToFloat(texelFetch(vertex_texels, int(i)).xyz); }
 uint vertex_batch(uint i) { return texelFetch(vertex_texels, int(i)).w; }
+
+// The record drawn at place i of the draw order.
+uint ordered_record(uint i) { return texelFetch(order_texels, int(i)).x; }
 
 layout(push_constant) uniform Push { gpu_push pc; };
 

@@ -36,7 +36,7 @@ void main()
 {
     uint instance = uint(gl_InstanceIndex);
     bool blend = pc.mode == GPU_MODE_BLEND;
-    uint record = blend ? instance / pc.blend_k : instance;
+    uint record = ordered_record(blend ? instance / pc.blend_k : instance);
     gpu_sweep rec = sweep_record(record);
     uint index = uint(gl_VertexIndex);
     vec2 p;

@@ -1,12 +1,12 @@
 // Packs the draw lists (one workgroup). sweeps.comp leaves every record's command in
-// draws[0, S) with its list in firstVertex (GPU_LIST_*). Here each list's commands go, in
-// record order, to the start of the list's range, and a run of consecutive records of one list
-// with the same vertex count becomes one instanced command (the vertex shader finds its record
-// from gl_InstanceIndex): a CPU device pays per command, an empty one included, far more than
-// per instance. The number of commands goes to the list's counter, which
-// vkCmdDrawIndirectCount reads. Record order is kept, instances being drawn in order: the
-// target adds colours in draw order, so a packing by atomics would make images differ from run
-// to run.
+// draws[0, S) with its list in firstVertex (GPU_LIST_*). Here the records of each list are
+// written, in record order, to the draw order (list after list), and each run of consecutive
+// ones there with the same vertex count becomes one instanced command whose instances are
+// their places in that order (the vertex shader finds its record there): a CPU device pays per
+// command, an empty one included, far more than per instance. The number of commands goes to
+// the list's counter, which vkCmdDrawIndirectCount reads. Record order is kept within each list
+// and instances are drawn in order: the target adds colours in draw order, so a packing by
+// atomics would make images differ from run to run.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 
@@ -15,14 +15,39 @@
 
 layout(local_size_x = GPU_WORKGROUP_SIZE) in;
 
-// Per invocation: how many commands of each list its span of records makes, then where they go.
+// Per invocation, for each list: the records and commands of its span, then where its first
+// ones go (an exclusive scan over the invocations).
+shared uint span_records[3][GPU_WORKGROUP_SIZE];
 shared uint span_commands[3][GPU_WORKGROUP_SIZE];
+shared uint list_first[3]; // where each list starts in the draw order
 
-// Where list l's commands start in the draw buffers.
 void store_command(uint l, uint at, uvec4 command)
 {
     if (l == GPU_LIST_PIXEL) draws_pixel[at] = command;
     else draws[(l + 1u) * pc.sweep_count + at] = command;
+}
+
+// Exclusive scans of span_records[l] and span_commands[l] in place; they return the totals.
+uint scan_records(uint l)
+{
+    uint sum = 0u;
+    for (uint k = 0u; k < GPU_WORKGROUP_SIZE; k++) {
+        uint c = span_records[l][k];
+        span_records[l][k] = sum;
+        sum += c;
+    }
+    return sum;
+}
+
+uint scan_commands(uint l)
+{
+    uint sum = 0u;
+    for (uint k = 0u; k < GPU_WORKGROUP_SIZE; k++) {
+        uint c = span_commands[l][k];
+        span_commands[l][k] = sum;
+        sum += c;
+    }
+    return sum;
 }
 
 void main()
@@ -30,42 +55,58 @@ void main()
     uint t = gl_LocalInvocationID.x, s = pc.sweep_count;
     uint span = (s + GPU_WORKGROUP_SIZE - 1u) / GPU_WORKGROUP_SIZE;
     uint first = min(t * span, s), last = min(first + span, s);
-    // Pass 1 counts the commands, pass 2 writes them: a record opens a command unless it
-    // continues the one before it (same list, same vertex count, the next instances).
-    uvec3 at = uvec3(0u);
+    // Instances a record draws: K blend steps or 1. Only records that draw them all join a
+    // run, so that instance i of a command is step i % K of the record at place i / K.
+    uint per = pc.mode == GPU_MODE_BLEND ? pc.blend_k : 1u;
+    // Pass 1 counts, pass 2 writes. A record extends its list's open command when it has the
+    // same vertex count and both draw all their instances.
+    uvec3 records = uvec3(0u), commands = uvec3(0u);
+    uvec4 open[3];
     for (uint pass = 0u; pass < 2u; pass++) {
-        uvec4 open = uvec4(0u); // the command being grown; open.y = 0: none
-        uint open_list = GPU_LIST_NONE;
-        for (uint r = first; r <= last; r++) {
-            uvec4 a = r < last ? draws[r] : uvec4(0u, 0u, GPU_LIST_NONE, 0u);
-            bool joins = a.z != GPU_LIST_NONE && a.z == open_list && a.x == open.x &&
-                         a.w == open.w + open.y;
+        for (uint l = 0u; l < 3u; l++) open[l] = uvec4(0u);
+        for (uint r = first; r < last; r++) {
+            uvec4 a = draws[r];
+            uint l = a.z;
+            if (l >= 3u) continue;
+            uint place = pass == 1u ? list_first[l] + records[l] : 0u;
+            bool joins = open[l].y != 0u && open[l].x == a.x && a.y == per &&
+                         open[l].y % per == 0u;
+            records[l]++;
             if (joins) {
-                open.y += a.y;
-                continue;
+                open[l].y += a.y;
+            } else {
+                if (pass == 0u) {
+                    commands[l]++;
+                } else if (open[l].y != 0u) {
+                    store_command(l, commands[l], open[l]);
+                    commands[l]++;
+                }
+                open[l] = uvec4(a.x, a.y, 0u, place * per);
             }
-            if (open_list != GPU_LIST_NONE) {
-                if (pass == 1u) store_command(open_list, at[open_list], open);
-                at[open_list]++;
-            }
-            open = uvec4(a.x, a.y, 0u, a.w);
-            open_list = a.z;
+            if (pass == 1u) draw_order[place] = r;
         }
-        if (pass == 1u) break;
-        for (uint l = 0u; l < 3u; l++) span_commands[l][t] = at[l];
+        if (pass == 1u) {
+            for (uint l = 0u; l < 3u; l++)
+                if (open[l].y != 0u) store_command(l, commands[l], open[l]);
+            break;
+        }
+        for (uint l = 0u; l < 3u; l++) {
+            span_records[l][t] = records[l];
+            span_commands[l][t] = commands[l];
+        }
         barrier();
         if (t == 0u) {
+            uint at = 0u;
             for (uint l = 0u; l < 3u; l++) {
-                uint sum = 0u;
-                for (uint k = 0u; k < GPU_WORKGROUP_SIZE; k++) {
-                    uint c = span_commands[l][k];
-                    span_commands[l][k] = sum;
-                    sum += c;
-                }
-                counters[GPU_COUNTER_DRAWS + l] = sum;
+                list_first[l] = at;
+                at += scan_records(l);
+                counters[GPU_COUNTER_DRAWS + l] = scan_commands(l);
             }
         }
         barrier();
-        at = uvec3(span_commands[0][t], span_commands[1][t], span_commands[2][t]);
+        for (uint l = 0u; l < 3u; l++) {
+            records[l] = span_records[l][t];
+            commands[l] = span_commands[l][t];
+        }
     }
 }

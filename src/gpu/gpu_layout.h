@@ -14,7 +14,7 @@
 #ifndef CAUSTICS_GPU_LAYOUT_H
 #define CAUSTICS_GPU_LAYOUT_H
 
-/* ---- descriptor set 0: storage buffers, and one texel view --------------------------- */
+/* ---- descriptor set 0: storage buffers, then texel views of some ---------------------- */
 #define GPU_BINDING_VERTICES 0    /* gpu_vertex[]: batch vertex ray origins (input) */
 #define GPU_BINDING_BEAMS 1       /* gpu_beam[]: per-beam direction, colour, flux (input) */
 #define GPU_BINDING_BATCHES 2     /* gpu_batch[] (input) */
@@ -32,21 +32,25 @@
 #define GPU_BINDING_COUNTERS 9    /* uint[GPU_COUNTER_COUNT]: what the compute pass counts */
 #define GPU_BINDING_EDGES 10      /* vec4[]: analytic sweeps' edges (sweep_edge: k, g), 2 per edge,
                                    * at the record's hull_first (a hull has room for 2n points) */
-#define GPU_BUFFER_COUNT 11       /* the storage buffers above, one per binding */
+#define GPU_BINDING_DRAW_ORDER 11 /* uint[]: the records of each draw list, list after list
+                                   * (compact.comp); a command's instance i / K draws the record
+                                   * at place i / K (K blend steps, else 1) */
+#define GPU_BUFFER_COUNT 12       /* the storage buffers above, one per binding */
 /* Buffers again, as uniform texel buffers, for the shaders that only read them once an earlier
  * pass has written them: a CPU device loads a storage buffer lane by lane, each component
  * behind a branch, and texels as one gather. */
-#define GPU_BINDING_EDGE_TEXELS 11   /* the edges, RGBA32F: one texel per vec4 */
-#define GPU_BINDING_PLANE_TEXELS 12  /* the plane vertices, RG32F: one texel per vec2 */
-#define GPU_BINDING_HULL_TEXELS 13   /* the hulls, RG32F: one texel per vec2 */
+#define GPU_BINDING_EDGE_TEXELS 12   /* the edges, RGBA32F: one texel per vec4 */
+#define GPU_BINDING_PLANE_TEXELS 13  /* the plane vertices, RG32F: one texel per vec2 */
+#define GPU_BINDING_HULL_TEXELS 14   /* the hulls, RG32F: one texel per vec2 */
 /* Records as RGBA32UI texels, floats by their bits (a float texel format need not keep the
  * bits of a uint): gpu_sweep in 5 texels, gpu_batch in 2, gpu_vertex in 1; gpu_beam, all
  * floats, as 2 RGBA32F texels. */
-#define GPU_BINDING_SWEEP_TEXELS 14
-#define GPU_BINDING_BATCH_TEXELS 15
-#define GPU_BINDING_BEAM_TEXELS 16
-#define GPU_BINDING_VERTEX_TEXELS 17
-#define GPU_BINDING_COUNT 18
+#define GPU_BINDING_SWEEP_TEXELS 15
+#define GPU_BINDING_BATCH_TEXELS 16
+#define GPU_BINDING_BEAM_TEXELS 17
+#define GPU_BINDING_VERTEX_TEXELS 18
+#define GPU_BINDING_ORDER_TEXELS 19 /* the draw order, R32UI */
+#define GPU_BINDING_COUNT 20
 #define GPU_TEXEL_VIEW_COUNT (GPU_BINDING_COUNT - GPU_BUFFER_COUNT)
 
 /* Counters: records with a focus side (zero area: its flux spread over the hull or splatted

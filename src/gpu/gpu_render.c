@@ -27,7 +27,7 @@ typedef struct gpu_targets {
 
 static const char *const buffer_names[GPU_BUFFER_COUNT] = {
     "vertices", "beams", "batches", "plane vertices", "sweeps", "hulls", "draws", "shadow",
-    "draws per pixel", "counters", "edges"};
+    "draws per pixel", "counters", "edges", "draw order"};
 
 /* The texel views (GPU_BINDING_*_TEXELS): the buffer each shows, and its texel format. */
 static const struct {
@@ -48,6 +48,8 @@ static const struct {
                                                     VK_FORMAT_R32G32B32A32_SFLOAT, 16},
     [GPU_BINDING_VERTEX_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_VERTICES,
                                                       VK_FORMAT_R32G32B32A32_UINT, 16},
+    [GPU_BINDING_ORDER_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_DRAW_ORDER, VK_FORMAT_R32_UINT,
+                                                     4},
 };
 
 static double now_ms(void)
@@ -308,6 +310,7 @@ static cx_status upload(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_p
         [GPU_BINDING_DRAWS_PIXEL] = (VkDeviceSize)plan->sweep_count * sizeof(VkDrawIndirectCommand),
         [GPU_BINDING_COUNTERS] = GPU_COUNTER_COUNT * sizeof(uint32_t),
         [GPU_BINDING_EDGES] = (VkDeviceSize)plan->hull_count * 4 * sizeof(float),
+        [GPU_BINDING_DRAW_ORDER] = (VkDeviceSize)plan->sweep_count * sizeof(uint32_t),
     };
     uint32_t most_draws = r->ctx->properties.limits.maxDrawIndirectCount;
     if (plan->sweep_count > (long)most_draws)
