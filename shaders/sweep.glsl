@@ -306,19 +306,23 @@ bvec4 sweep_or4(bvec4 a, bvec4 b)
     return bvec4(a.x || b.x, a.y || b.y, a.z || b.z, a.w || b.w);
 }
 
-// sweep_allow for four points at once (a, b, c: which of the pieces [0, r1], [r1, r2], [r2, 1]
-// each point's edge allows).
-void sweep_allow4(bvec4 a, bvec4 b, bvec4 c, vec4 r1, vec4 r2, inout vec4 lo, inout vec4 hi,
+// sweep_allow for four points at once, given sweep_piece_signs' first sign (first: the edge is
+// > 0 just after 0) and the roots r1 <= r2 in (0, 1) (1 where missing). The signs that
+// sweep_piece_signs derives from it leave three cases, decided here directly: first with two
+// roots allows [0, 1] less the hole (r1, r2); first with fewer, [0, r1] ([0, 1] with none);
+// not first, [r1, r2] (empty with no root, [r1, 1] with one). The same choices of the same
+// values as sweep_allow, so the same results: the hole's [0, 1] needs no guard, since lo >= 0
+// and hi <= 1.
+void sweep_allow4(bvec4 first, vec4 r1, vec4 r2, inout vec4 lo, inout vec4 hi,
                   inout vec4 hole_lo, inout vec4 hole_hi, inout vec4 holes)
 {
-    bvec4 hole = sweep_and4(sweep_and4(a, not(b)), c);
-    vec4 l = mix(mix(mix(vec4(1.0), r2, c), r1, b), vec4(0.0), a);
-    vec4 h = mix(mix(mix(vec4(0.0), r1, a), r2, b), vec4(1.0), c);
+    bvec4 two = lessThan(r2, vec4(1.0));
+    bvec4 hole = sweep_and4(first, two);
+    lo = max(lo, mix(r1, vec4(0.0), first));
+    hi = min(hi, mix(r2, mix(r1, vec4(1.0), two), first));
     hole_lo = mix(hole_lo, r1, hole);
     hole_hi = mix(hole_hi, r2, hole);
     holes += mix(vec4(0.0), vec4(1.0), hole);
-    lo = mix(max(lo, l), lo, hole);
-    hi = mix(min(hi, h), hi, hole);
 }
 
 // sweep_interval_moments for four intervals: (∫ (1 − t), ∫ t) over [u, v], zeros when empty.
@@ -382,15 +386,12 @@ void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, flo
         bvec4 in_v = sweep_and4(greaterThan(rv, vec4(0.0)), lessThan(rv, vec4(1.0)));
         vec4 u = mix(vec4(1.0), ru, in_u), v = mix(vec4(1.0), rv, in_v);
         vec4 r1 = min(u, v), r2 = max(u, v);
-        // sweep_piece_signs
+        // sweep_piece_signs' first sign (the rest follow from it, sweep_allow4)
         vec4 lead = mix(mix(vec4(c2), c1, notEqual(c1, vec4(0.0))), c0, notEqual(c0, vec4(0.0)));
         bvec4 first = greaterThan(lead, vec4(0.0));
-        bvec4 second = notEqual(sweep_or4(in_u, in_v), first);
-        bvec4 third = mix(second, first, sweep_and4(in_u, in_v));
-        sweep_allow4(first, second, third, r1, r2, lo_p, hi_p, hole_lo_p, hole_hi_p, holes_p);
+        sweep_allow4(first, r1, r2, lo_p, hi_p, hole_lo_p, hole_hi_p, holes_p);
 #ifdef SWEEP_BOTH_ORIENTATIONS
-        sweep_allow4(not(first), not(second), not(third), r1, r2, lo_n, hi_n, hole_lo_n,
-                     hole_hi_n, holes_n);
+        sweep_allow4(not(first), r1, r2, lo_n, hi_n, hole_lo_n, hole_hi_n, holes_n);
 #endif
     }
     if (!live) return;
