@@ -42,6 +42,7 @@ layout(set = 0, binding = GPU_BINDING_BATCH_TEXELS) uniform usamplerBuffer batch
 layout(set = 0, binding = GPU_BINDING_BEAM_TEXELS) uniform samplerBuffer beam_texels;
 layout(set = 0, binding = GPU_BINDING_VERTEX_TEXELS) uniform usamplerBuffer vertex_texels;
 layout(set = 0, binding = GPU_BINDING_ORDER_TEXELS) uniform usamplerBuffer order_texels;
+layout(set = 0, binding = GPU_BINDING_DRAW_TEXELS) uniform usamplerBuffer draw_texels;
 
 // Reads through the texel views, for the passes after the one that writes a buffer (the CPU
 // writes the inputs before the frame). A field a shader does not use is not fetched.

@@ -65,7 +65,7 @@ void main()
     for (uint pass = 0u; pass < 2u; pass++) {
         for (uint l = 0u; l < 3u; l++) open[l] = uvec4(0u);
         for (uint r = first; r < last; r++) {
-            uvec4 a = draws[r];
+            uvec4 a = texelFetch(draw_texels, int(r)); // what sweeps.comp wrote
             uint l = a.z;
             if (l >= 3u) continue;
             uint place = pass == 1u ? list_first[l] + records[l] : 0u;

@@ -50,7 +50,8 @@
 #define GPU_BINDING_BEAM_TEXELS 17
 #define GPU_BINDING_VERTEX_TEXELS 18
 #define GPU_BINDING_ORDER_TEXELS 19 /* the draw order, R32UI */
-#define GPU_BINDING_COUNT 20
+#define GPU_BINDING_DRAW_TEXELS 20  /* the draw commands, RGBA32UI */
+#define GPU_BINDING_COUNT 21
 #define GPU_TEXEL_VIEW_COUNT (GPU_BINDING_COUNT - GPU_BUFFER_COUNT)
 
 /* Counters: records with a focus side (zero area: its flux spread over the hull or splatted

@@ -50,6 +50,8 @@ static const struct {
                                                       VK_FORMAT_R32G32B32A32_UINT, 16},
     [GPU_BINDING_ORDER_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_DRAW_ORDER, VK_FORMAT_R32_UINT,
                                                      4},
+    [GPU_BINDING_DRAW_TEXELS - GPU_BUFFER_COUNT] = {GPU_BINDING_DRAWS, VK_FORMAT_R32G32B32A32_UINT,
+                                                    16},
 };
 
 static double now_ms(void)
