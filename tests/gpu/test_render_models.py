@@ -49,6 +49,12 @@ for model, tol in TOLERANCE.items():
               f"outside [{lo}, {hi}]")
         check(s["nonfinite_pixels"] == 0, f"{model} {mode}: non-finite pixels")
         check(s["mode"] == mode and s["width"] == 528 and s["height"] == 491, "stats fields")
+        # Runs of records share a command (compact.comp): on the brilliant many do, but in
+        # blend mode, where a record of one instance (a small one) joins no run.
+        check(1 <= s["draw_commands"] <= s["draws"], f"{model} {mode}: {s['draw_commands']} "
+              f"commands for {s['draws']} records")
+        if model == "brilliant" and mode != "blend:8":
+            check(s["draw_commands"] < s["draws"] / 4, f"{model} {mode}: runs not drawn together")
 
 png, pfm, exr = (os.path.join(out, "render_prism." + e) for e in ("png", "pfm", "exr"))
 p = render(os.path.join(models, "prism.gltf"), "-o", png, "--pfm", pfm, "--exr", exr,

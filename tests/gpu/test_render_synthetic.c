@@ -156,10 +156,22 @@ static void test_energy(gpu_renderer *r, const optics_samples *samples)
         gpu_frame_stats st;
         render(r, &f, &img, &st);
         CHECK_REL(st.extent_flux, s.plane_flux, 1e-12);
-        printf("%-9s image_flux %.6f plane_flux %.6f (rel %.2e), %ld draws\n", names[m],
-               st.image_flux, s.plane_flux, st.image_flux / s.plane_flux - 1.0, st.draws);
+        printf("%-9s image_flux %.6f plane_flux %.6f (rel %.2e), %ld draws in %ld commands\n",
+               names[m], st.image_flux, s.plane_flux, st.image_flux / s.plane_flux - 1.0, st.draws,
+               st.draw_commands);
         CHECK_REL(st.image_flux, s.plane_flux, 0.005);
         check_image(&img, &st);
+        /* The packed draw lists (compact.comp) draw every record once, some together, in an
+         * order that does not change between runs: the same frame again is the same image, bit
+         * for bit. */
+        CHECK(st.draw_commands >= 1 && st.draw_commands <= st.draws);
+        gpu_image again = {0};
+        gpu_frame_stats st2;
+        render(r, &f, &again, &st2);
+        CHECK(st2.draw_commands == st.draw_commands);
+        CHECK(again.width == img.width && again.height == img.height &&
+              memcmp(again.rgb, img.rgb, sizeof *img.rgb * 3 * (size_t)img.width * img.height) == 0);
+        gpu_image_free(&again);
         gpu_image_free(&img);
     }
 }
