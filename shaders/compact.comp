@@ -2,11 +2,11 @@
 // draws[0, S) with its list in firstVertex (GPU_LIST_*). Here the records of each list are
 // written, in record order, to the draw order (list after list), and each run of consecutive
 // ones there with the same vertex count becomes one instanced command whose instances are
-// their places in that order (the vertex shader finds its record there): a CPU device pays per
-// command, an empty one included, far more than per instance. The number of commands goes to
-// the list's counter, which vkCmdDrawIndirectCount reads. Record order is kept within each list
-// and instances are drawn in order: the target adds colours in draw order, so a packing by
-// atomics would make images differ from run to run.
+// their places in that order (the vertex shader finds its record there): a CPU device pays far
+// more per command than per instance. The number of commands goes to the list's counter, which
+// vkCmdDrawIndirectCount reads. Record order is kept within each list and instances are drawn
+// in order: the target adds colours in draw order, so a packing by atomics would make images
+// differ from run to run.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 
@@ -15,10 +15,9 @@
 
 layout(local_size_x = GPU_WORKGROUP_SIZE) in;
 
-// Per invocation, for each list: the records and commands of its span, then where its first
-// ones go (an exclusive scan over the invocations).
-shared uint span_records[3][GPU_WORKGROUP_SIZE];
-shared uint span_commands[3][GPU_WORKGROUP_SIZE];
+// Per invocation, for each list: the records [0] and commands [1] of its span, then where its
+// first ones go (an exclusive scan over the invocations).
+shared uint span_counts[2][3][GPU_WORKGROUP_SIZE];
 shared uint list_first[3]; // where each list starts in the draw order
 
 void store_command(uint l, uint at, uvec4 command)
@@ -27,24 +26,13 @@ void store_command(uint l, uint at, uvec4 command)
     else draws[(l + 1u) * pc.sweep_count + at] = command;
 }
 
-// Exclusive scans of span_records[l] and span_commands[l] in place; they return the totals.
-uint scan_records(uint l)
+// Exclusive scan of span_counts[what][l] in place; returns the total.
+uint scan_counts(uint what, uint l)
 {
     uint sum = 0u;
     for (uint k = 0u; k < GPU_WORKGROUP_SIZE; k++) {
-        uint c = span_records[l][k];
-        span_records[l][k] = sum;
-        sum += c;
-    }
-    return sum;
-}
-
-uint scan_commands(uint l)
-{
-    uint sum = 0u;
-    for (uint k = 0u; k < GPU_WORKGROUP_SIZE; k++) {
-        uint c = span_commands[l][k];
-        span_commands[l][k] = sum;
+        uint c = span_counts[what][l][k];
+        span_counts[what][l][k] = sum;
         sum += c;
     }
     return sum;
@@ -91,22 +79,22 @@ void main()
             break;
         }
         for (uint l = 0u; l < 3u; l++) {
-            span_records[l][t] = records[l];
-            span_commands[l][t] = commands[l];
+            span_counts[0][l][t] = records[l];
+            span_counts[1][l][t] = commands[l];
         }
         barrier();
         if (t == 0u) {
             uint at = 0u;
             for (uint l = 0u; l < 3u; l++) {
                 list_first[l] = at;
-                at += scan_records(l);
-                counters[GPU_COUNTER_DRAWS + l] = scan_commands(l);
+                at += scan_counts(0u, l);
+                counters[GPU_COUNTER_DRAWS + l] = scan_counts(1u, l);
             }
         }
         barrier();
         for (uint l = 0u; l < 3u; l++) {
-            records[l] = span_records[l][t];
-            commands[l] = span_commands[l][t];
+            records[l] = span_counts[0][l][t];
+            commands[l] = span_counts[1][l][t];
         }
     }
 }
