@@ -410,16 +410,16 @@ static void record_compute(const gpu_renderer *r, VkCommandBuffer cmd, const gpu
                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, reads);
     dispatch(r, cmd, p->sweeps, plan->sweep_count);
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-               VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, reads | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     if (plan->sweep_count > 0) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p->compact);
         vkCmdDispatch(cmd, 1, 1, 1);
     }
+    /* The host reads the counters after the frame (gpu_frame_stats). */
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
-                   VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-               VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | reads);
+                   VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+               VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | reads | VK_ACCESS_2_HOST_READ_BIT);
 }
 
 static void to_attachment(VkCommandBuffer cmd, VkImage image)

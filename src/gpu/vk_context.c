@@ -113,6 +113,21 @@ static bool has_layer(const char *name)
     return found;
 }
 
+/* Whether layer `layer` provides instance extension `name`. */
+static bool layer_has_extension(const char *layer, const char *name)
+{
+    uint32_t count = 0;
+    if (vkEnumerateInstanceExtensionProperties(layer, &count, NULL) != VK_SUCCESS || count == 0)
+        return false;
+    VkExtensionProperties *ext = calloc(count, sizeof *ext);
+    bool found = false;
+    if (ext && vkEnumerateInstanceExtensionProperties(layer, &count, ext) == VK_SUCCESS)
+        for (uint32_t k = 0; k < count && !found; k++)
+            found = strcmp(ext[k].extensionName, name) == 0;
+    free(ext);
+    return found;
+}
+
 static bool validation_wanted(const vk_context_desc *desc)
 {
     const char *env = getenv("CAUSTICS_VALIDATION");
@@ -203,18 +218,30 @@ static cx_status create_instance(const vk_context_desc *desc, vk_context *ctx, c
     ctx->debug_utils = ctx->validation;
     const char *extensions[16];
     uint32_t count = 0;
-    for (uint32_t k = 0; k < desc->instance_extension_count && count < 15; k++)
+    for (uint32_t k = 0; k < desc->instance_extension_count && count < 14; k++)
         extensions[count++] = desc->instance_extensions[k];
     if (ctx->debug_utils)
         extensions[count++] = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+    /* Validation checks the synchronisation too (barriers between the passes), where the layer
+     * can. */
+    bool sync = ctx->validation &&
+                layer_has_extension(VK_VALIDATION_LAYER, VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+    if (sync)
+        extensions[count++] = VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME;
     const char *layers[] = {VK_VALIDATION_LAYER};
     VkDebugUtilsMessengerCreateInfoEXT debug = messenger_info(ctx);
+    const VkValidationFeatureEnableEXT sync_feature =
+        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+    VkValidationFeaturesEXT features = {.sType = VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT,
+                                        .pNext = &debug,
+                                        .enabledValidationFeatureCount = 1,
+                                        .pEnabledValidationFeatures = &sync_feature};
     VkApplicationInfo app = {.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO,
                              .pApplicationName = "caustics",
                              .apiVersion = VK_API_VERSION_1_3};
     VkInstanceCreateInfo info = {
         .sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO,
-        .pNext = ctx->debug_utils ? &debug : NULL,
+        .pNext = sync ? (const void *)&features : ctx->debug_utils ? (const void *)&debug : NULL,
         .pApplicationInfo = &app,
         .enabledLayerCount = ctx->validation ? 1u : 0u,
         .ppEnabledLayerNames = layers,
