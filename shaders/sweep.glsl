@@ -380,12 +380,14 @@ void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, flo
         vec4 sgn = mix(vec4(-1.0), vec4(1.0), greaterThanEqual(c1, vec4(0.0)));
         vec4 q = -0.5 * (c1 + sgn * sqrt(max(disc, vec4(0.0))));
         bvec4 real = greaterThanEqual(disc, vec4(0.0));
-        vec4 ru = mix(vec4(2.0), q * (1.0 / c2), sweep_and4(real, lessThan(abs(q), vec4(abs(c2)))));
+        bvec4 u_kept = sweep_and4(real, lessThan(abs(q), vec4(abs(c2))));
+        vec4 ru = mix(vec4(2.0), q * (1.0 / c2), u_kept);
         // c0 / q is formed unguarded: division rounds correctly, so where |c0| >= |q| it is
         // >= 1 in magnitude (or not a number) and fails the test as sweep_roots' 2 does
         vec4 rv = c0 / q;
         bvec4 in_u = sweep_and4(greaterThan(ru, vec4(0.0)), lessThan(ru, vec4(1.0)));
-        bvec4 in_v = sweep_and4(real, sweep_and4(greaterThan(rv, vec4(0.0)), lessThan(rv, vec4(1.0))));
+        bvec4 in_v = sweep_and4(greaterThan(rv, vec4(0.0)), lessThan(rv, vec4(1.0)));
+        in_v = sweep_and4(real, in_v);
         vec4 u = mix(vec4(1.0), ru, in_u), v = mix(vec4(1.0), rv, in_v);
         vec4 r1 = min(u, v), r2 = max(u, v);
         // sweep_piece_signs' first sign (the rest follow from it, sweep_allow4)

@@ -40,7 +40,10 @@ uint first_instance(uint r) { return pc.mode == GPU_MODE_BLEND ? r * pc.blend_k 
 
 // Point m of P_a ∪ P_b (m < 2n), relative to g_origin: one load, from a chosen index (a CPU
 // device would load both sides of a choice between two loads).
-vec2 sweep_point(uint m, uint n) { return plane_vertex(m < n ? g_pa + m : g_pb + (m - n)) - g_origin; }
+vec2 sweep_point(uint m, uint n)
+{
+    return plane_vertex(m < n ? g_pa + m : g_pb + (m - n)) - g_origin;
+}
 
 // Signed area and size of polygon buffer[first ..], relative to its vertex 0.
 vec2 polygon_area_extent(uint first, uint n, bool hull)

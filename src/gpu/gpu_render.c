@@ -410,7 +410,8 @@ static void record_compute(const gpu_renderer *r, VkCommandBuffer cmd, const gpu
                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, reads);
     dispatch(r, cmd, p->sweeps, plan->sweep_count);
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, reads | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+               reads | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     if (plan->sweep_count > 0) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p->compact);
         vkCmdDispatch(cmd, 1, 1, 1);

@@ -169,8 +169,9 @@ static void test_energy(gpu_renderer *r, const optics_samples *samples)
         gpu_frame_stats st2;
         render(r, &f, &again, &st2);
         CHECK(st2.draw_commands == st.draw_commands);
+        size_t bytes = sizeof *img.rgb * 3 * (size_t)img.width * img.height;
         CHECK(again.width == img.width && again.height == img.height &&
-              memcmp(again.rgb, img.rgb, sizeof *img.rgb * 3 * (size_t)img.width * img.height) == 0);
+              memcmp(again.rgb, img.rgb, bytes) == 0);
         gpu_image_free(&again);
         gpu_image_free(&img);
     }
