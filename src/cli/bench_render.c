@@ -21,6 +21,7 @@ typedef struct bench_opts {
     bool has_device;
     int device;
     bool single_sample; /* one point per pixel, as the viewer's preview while things move */
+    const char *only;   /* NULL: every part; else "table", "ratio" or "moving" */
 } bench_opts;
 
 typedef struct bench_case {
@@ -84,6 +85,15 @@ static cx_status parse_args(int argc, char **argv, bench_opts *o, cx_diag *d)
         long k = 0;
         if (!strcmp(arg, "--single-sample")) {
             o->single_sample = true;
+            continue;
+        }
+        if (!strcmp(arg, "--only")) {
+            if (cli_option_value(argc, argv, &i, &v, d) != CX_OK)
+                return d->status;
+            if (strcmp(v, "table") && strcmp(v, "ratio") && strcmp(v, "moving"))
+                return diag_fail(d, CX_INPUT,
+                                 "bench render: --only takes table, ratio or moving, not '%s'", v);
+            o->only = v;
             continue;
         }
         int *slot = !strcmp(arg, "--frames")   ? &o->frames
@@ -235,7 +245,8 @@ int cli_bench_render(int argc, char **argv)
 {
     if (argc >= 2 && cli_is_help(argv[1])) {
         printf("usage: caustics bench render [SCENE] [--frames N] [--width W] [--height H]\n"
-               "                             [--single-sample] [--device N] [scene options]\n"
+               "                             [--single-sample] [--only PART] [--device N]\n"
+               "                             [scene options]\n"
                "Median GPU ms per frame (GPU timestamps) at 528x491 by default, direct light "
                "off;\n"
                "then analytic N=3 over the fill floor from alternating frames (the median of\n"
@@ -243,7 +254,8 @@ int cli_bench_render(int argc, char **argv)
                "the image kept on the device (as the viewer) and read back (as render).\n"
                "  --single-sample      one point per pixel instead of 4 (the viewer's preview\n"
                "                       while the light moves: --single-sample --width 256\n"
-               "                       --height 256)\n%s",
+               "                       --height 256)\n"
+               "  --only PART          one part only: table (the modes), ratio or moving\n%s",
                cli_scene_options_help());
         return 0;
     }
@@ -258,11 +270,14 @@ int cli_bench_render(int argc, char **argv)
         printf("device: %s, %dx%d, %d point%s per pixel, %d frames per case (median)\n",
                b.ctx.properties.deviceName, b.renderer.width, b.renderer.height,
                b.renderer.samples, b.renderer.samples == 1 ? "" : "s", o.frames);
-    for (size_t k = 0; s == CX_OK && k < sizeof cases / sizeof cases[0]; k++)
+    bool all = !o.only;
+    for (size_t k = 0; s == CX_OK && (all || !strcmp(o.only, "table")) &&
+                       k < sizeof cases / sizeof cases[0];
+         k++)
         s = bench_one(&o, &b, &cases[k], &d);
-    if (s == CX_OK)
+    if (s == CX_OK && (all || !strcmp(o.only, "ratio")))
         s = bench_ratio(&o, &b, &d);
-    if (s == CX_OK)
+    if (s == CX_OK && (all || !strcmp(o.only, "moving")))
         s = bench_moving_light(&o, &b, &d);
     gpu_renderer_destroy(&b.renderer);
     vk_context_destroy(&b.ctx);

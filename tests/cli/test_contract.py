@@ -68,6 +68,13 @@ check(rc == 0 and "1 point per pixel" in out and "fill floor" in out and
       re.search(r"light moving: trace\+upload\+gpu, image kept \(viewer\) +\d+\.\d+ ms", out) and
       re.search(r"light moving: trace\+upload\+gpu\+readback +\d+\.\d+ ms", out),
       f"bench render --single-sample: exit {rc}, {out[:200]} {err[:200]}")
+# --only runs one part: here the light-moving frame, and nothing of the table or the ratio.
+rc, out, err = run("bench", "render", valid, "--only", "moving", "--width", "64", "--height",
+                   "64", "--frames", "1")
+check(rc == 0 and "light moving" in out and "fill floor" not in out and "draws" not in out,
+      f"bench render --only moving: exit {rc}, {out[:200]} {err[:200]}")
+rc, _, err = run("bench", "render", valid, "--only", "everything")
+check(rc == 2 and len(err.strip().splitlines()) == 1, f"bench render --only everything: {err}")
 
 # No Vulkan driver at all (the loader is pointed at none): exit 1, one line saying how to
 # get the CPU device.
