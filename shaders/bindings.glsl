@@ -12,13 +12,7 @@
 
 #include "gpu/gpu_layout.h"
 
-layout(std430, set = 0, binding = GPU_BINDING_VERTICES) readonly buffer Vertices {
-    gpu_vertex vertices[];
-};
-layout(std430, set = 0, binding = GPU_BINDING_BEAMS) readonly buffer Beams { gpu_beam beams[]; };
-layout(std430, set = 0, binding = GPU_BINDING_BATCHES) readonly buffer Batches {
-    gpu_batch batches[];
-};
+// The CPU's inputs (vertices, beams, batches) are read through their texel views only, below.
 layout(std430, set = 0, binding = GPU_BINDING_PLANE) BINDINGS_ACCESS buffer Plane { vec2 plane[]; };
 layout(std430, set = 0, binding = GPU_BINDING_SWEEPS) BINDINGS_ACCESS buffer Sweeps { gpu_sweep sweeps[]; };
 layout(std430, set = 0, binding = GPU_BINDING_HULLS) BINDINGS_ACCESS buffer Hulls { vec2 hulls[]; };
