@@ -210,34 +210,52 @@ static cx_status bench_ratio(const bench_opts *o, bench_state *b, cx_diag *d)
 
 /* The light turns by a small angle each frame: everything is redone, trace included. Frames
  * alternate between the two ends a frame can have: the image kept on the device, where the
- * viewer draws it (gpu_render_plane), and read back to memory, as a headless render does. */
+ * viewer draws it (gpu_render_plane), and read back to memory, as a headless render does.
+ * Each frame's stages are kept too (trace, upload, GPU, read-back, and the rest: submission
+ * and waits), so that the medians say where the frame's time goes. */
+enum { STAGE_TOTAL, STAGE_TRACE, STAGE_UPLOAD, STAGE_GPU, STAGE_READBACK, STAGE_OTHER, STAGES };
+
 static cx_status bench_moving_light(const bench_opts *o, bench_state *b, cx_diag *d)
 {
     bench_case c = cases[0];
     gpu_frame_desc f = frame_desc(b, &c);
     vec3 dir0 = b->scene.light_count ? b->scene.lights[0].direction : vec3_make(0, -1, 0);
-    double *total = calloc(2 * (size_t)o->frames, sizeof *total), *kept = total + o->frames;
-    cx_status s = total ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
+    /* [end][stage][frame], end 0 = kept, 1 = read back */
+    size_t per_end = STAGES * (size_t)o->frames;
+    double *ms = calloc(2 * per_end, sizeof *ms);
+    cx_status s = ms ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
     for (int k = 0; s == CX_OK && k < 2 * o->frames; k++) {
         double a = 0.01 * (k + 1), t0 = now_ms();
         vec3 dir = vec3_make(dir0.x * cos(a) - dir0.z * sin(a), dir0.y,
                              dir0.x * sin(a) + dir0.z * cos(a));
-        gpu_frame_stats st;
+        gpu_frame_stats st = {0};
         s = scene_set_light_direction(&b->scene, dir, d);
         if (s == CX_OK)
             s = retrace(b, c.wavelengths, d);
+        double t1 = now_ms();
         if (s == CX_OK)
             s = k % 2 ? gpu_render_frame(&b->renderer, &f, NULL, &st, d)
                       : gpu_render_plane(&b->renderer, &f, &st, d);
-        (k % 2 ? total : kept)[k / 2] = now_ms() - t0;
+        double *end = ms + (size_t)(k % 2) * per_end, total = now_ms() - t0;
+        double stage[STAGES] = {total, t1 - t0, st.upload_ms, st.gpu_ms, st.readback_ms};
+        stage[STAGE_OTHER] = total - stage[STAGE_TRACE] - st.upload_ms - st.gpu_ms - st.readback_ms;
+        for (int i = 0; i < STAGES; i++)
+            end[(size_t)i * (size_t)o->frames + (size_t)(k / 2)] = stage[i];
     }
-    if (s == CX_OK) {
-        printf("%-11s N=%-3d light moving: trace+upload+gpu, image kept (viewer) %9.3f ms\n",
-               "analytic", b->samples.count, median(kept, o->frames));
-        printf("%-11s N=%-3d light moving: trace+upload+gpu+readback %9.3f ms\n", "analytic",
-               b->samples.count, median(total, o->frames));
+    static const char *const ends[2] = {"trace+upload+gpu, image kept (viewer)",
+                                        "trace+upload+gpu+readback"};
+    for (int e = 0; s == CX_OK && e < 2; e++) {
+        double med[STAGES];
+        for (int i = 0; i < STAGES; i++)
+            med[i] = median(ms + (size_t)e * per_end + (size_t)i * (size_t)o->frames, o->frames);
+        printf("%-11s N=%-3d light moving: %s %9.3f ms\n", "analytic", b->samples.count, ends[e],
+               med[STAGE_TOTAL]);
+        printf("%-11s       stages (medians): trace %.3f, upload %.3f, gpu %.3f, readback %.3f, "
+               "other %.3f ms\n",
+               "", med[STAGE_TRACE], med[STAGE_UPLOAD], med[STAGE_GPU], med[STAGE_READBACK],
+               med[STAGE_OTHER]);
     }
-    free(total);
+    free(ms);
     return s;
 }
 
@@ -251,7 +269,9 @@ int cli_bench_render(int argc, char **argv)
                "off;\n"
                "then analytic N=3 over the fill floor from alternating frames (the median of\n"
                "the pairs' ratios), and the light-moving frame (trace + upload + GPU), with\n"
-               "the image kept on the device (as the viewer) and read back (as render).\n"
+               "the image kept on the device (as the viewer) and read back (as render),\n"
+               "each with the medians of its stages: trace, upload (with the plan), GPU,\n"
+               "read-back and the rest (submission and waits).\n"
                "  --single-sample      one point per pixel instead of 4 (the viewer's preview\n"
                "                       while the light moves: --single-sample --width 256\n"
                "                       --height 256)\n"

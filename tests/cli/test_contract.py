@@ -73,6 +73,15 @@ rc, out, err = run("bench", "render", valid, "--only", "moving", "--width", "64"
                    "64", "--frames", "1")
 check(rc == 0 and "light moving" in out and "fill floor" not in out and "draws" not in out,
       f"bench render --only moving: exit {rc}, {out[:200]} {err[:200]}")
+# Each end of the frame gives its stages; with one frame the medians are that frame's, so the
+# stages (the last, "other", is what the rest leave) add up to its total.
+totals = [float(t) for t in re.findall(r"light moving: [^\n]*? (\d+\.\d+) ms", out)]
+stages = [[float(v) for v in m] for m in re.findall(
+    r"stages \(medians\): trace (\d+\.\d+), upload (\d+\.\d+), gpu (\d+\.\d+), "
+    r"readback (\d+\.\d+), other (-?\d+\.\d+) ms", out)]
+check(len(totals) == 2 and len(stages) == 2 and
+      all(abs(sum(st) - t) <= 0.006 and st[0] > 0 and st[2] > 0 for st, t in zip(stages, totals)),
+      f"bench render --only moving: stages {stages} against totals {totals}")
 rc, _, err = run("bench", "render", valid, "--only", "everything")
 check(rc == 2 and len(err.strip().splitlines()) == 1, f"bench render --only everything: {err}")
 
