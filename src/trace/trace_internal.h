@@ -243,8 +243,8 @@ void trace_reset_result(trace_result *r);
 
 /* ---- the parallel run (trace_parallel.c) ------------------------------------------------ */
 
-/* Traces every caster's (sample, face) pairs on `threads` workers, each taking the next pair
- * not yet taken, and merges their beams into tr's result in the order the single-threaded run
+/* Traces every caster's (sample, face) pairs on `threads` workers, each taking the next face
+ * not yet taken with all its samples, and merges their beams into tr's result in the order the single-threaded run
  * makes (caster, sample, face), their sums and counts into tr. False when the run must be
  * redone on one thread: a worker spent the beam budget, whose cut depends on the order of the
  * whole run (tr's result is then partly filled; tr->status says whether memory ran out). */

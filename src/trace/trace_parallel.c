@@ -1,10 +1,10 @@
-/* The parallel run: the (caster, sample, face) pairs go to worker threads one at a time,
- * each to the first worker free (an atomic counter), and each worker has a result and scratch
- * of its own. The beams are merged afterwards pair by pair in the single-threaded run's order
- * (caster, sample, face), so the beams, paths and batches are the same as on one thread,
- * whichever worker traced what. Taking pairs as they come keeps every worker busy to the end,
- * also when other work (a CPU device's rendering, a display server) takes a core for part of
- * the run. */
+/* The parallel run: the casters' faces go to worker threads one at a time, each to the first
+ * worker free (an atomic counter), which traces the face's (caster, sample, face) pairs in
+ * sample order; each worker has a result and scratch of its own. The beams are merged
+ * afterwards pair by pair in the single-threaded run's order (caster, sample, face), so the
+ * beams, paths and batches are the same as on one thread, whichever worker traced what.
+ * Taking faces as they come keeps every worker busy to the end, also when other work (a CPU
+ * device's rendering, a display server) takes a core for part of the run. */
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -18,13 +18,15 @@ typedef struct pair_beams {
     int worker, first, end;
 } pair_beams;
 
-/* The pairs of all casters, numbered in the single-threaded run's order. */
+/* The pairs of all casters, numbered in the single-threaded run's order, and their faces,
+ * which the workers take. */
 typedef struct pair_queue {
     const scene *scene;
-    long total;
-    long *caster_first; /* [caster_count + 1]: number of caster c's first pair */
-    pair_beams *done;   /* [total] */
-    atomic_long next;
+    long total, faces;
+    long *caster_first;      /* [caster_count + 1]: number of caster c's first pair */
+    long *caster_face_first; /* [caster_count + 1]: number of caster c's first face */
+    pair_beams *done;        /* [total] */
+    atomic_long next;        /* the next face to take */
 } pair_queue;
 
 typedef struct worker {
@@ -36,24 +38,30 @@ typedef struct worker {
     pthread_t id;
 } worker;
 
+/* A worker takes a caster's face with all its samples at a time, in sample order: the beams
+ * of the later samples take the paths of the first, and find in the worker's seed cache where
+ * those left (trace_beam.c), as they do on one thread. */
 static void *work(void *arg)
 {
     worker *w = arg;
     pair_queue *q = w->queue;
-    int c = -1;
+    int c = -1, samples = w->tr.desc->samples->count;
     for (;;) {
         long u = atomic_fetch_add(&q->next, 1);
-        if (u >= q->total || w->tr.status != CX_OK)
+        if (u >= q->faces || w->tr.status != CX_OK)
             break;
-        while (u >= q->caster_first[c + 1])
+        while (u >= q->caster_face_first[c + 1])
             c++;
         if (c != w->tr.caster && !trace_begin_caster(&w->tr, c))
             break;
-        long v = u - q->caster_first[c];
+        int f = (int)(u - q->caster_face_first[c]);
         int faces = q->scene->casters[c].poly.face_count;
-        int first = w->tr.r->beam_count;
-        trace_pair(&w->tr, (int)(v / faces), (int)(v % faces), w->light, w->e);
-        q->done[u] = (pair_beams){w->index, first, w->tr.r->beam_count};
+        for (int k = 0; k < samples && w->tr.status == CX_OK; k++) {
+            int first = w->tr.r->beam_count;
+            trace_pair(&w->tr, k, f, w->light, w->e);
+            q->done[q->caster_first[c] + (long)k * faces + f] =
+                (pair_beams){w->index, first, w->tr.r->beam_count};
+        }
     }
     return NULL;
 }
@@ -171,19 +179,25 @@ static void run(worker *w, int threads)
             work(&w[k]);
 }
 
-/* Numbers the pairs: caster c's pair (k, f) is caster_first[c] + k · faces + f. */
+/* Numbers the pairs: caster c's pair (k, f) is caster_first[c] + k · faces + f; its face f is
+ * caster_face_first[c] + f. */
 static bool make_queue(const trace_desc *desc, pair_queue *q)
 {
     const scene *sc = desc->scene;
     *q = (pair_queue){.scene = sc};
-    q->caster_first = malloc(sizeof *q->caster_first * (size_t)(sc->caster_count + 1));
+    size_t firsts = (size_t)(sc->caster_count + 1);
+    q->caster_first = malloc(2 * firsts * sizeof *q->caster_first);
     if (!q->caster_first)
         return false;
+    q->caster_face_first = q->caster_first + firsts;
     for (int c = 0; c < sc->caster_count; c++) {
         q->caster_first[c] = q->total;
+        q->caster_face_first[c] = q->faces;
         q->total += (long)desc->samples->count * sc->casters[c].poly.face_count;
+        q->faces += sc->casters[c].poly.face_count;
     }
     q->caster_first[sc->caster_count] = q->total;
+    q->caster_face_first[sc->caster_count] = q->faces;
     q->done = calloc((size_t)(q->total > 0 ? q->total : 1), sizeof *q->done);
     atomic_init(&q->next, 0);
     return q->done != NULL;
