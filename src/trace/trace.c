@@ -293,7 +293,7 @@ void trace_pair(trace_tracer *tr, int k, int f, vec3 light, double e)
     }
 }
 
-/* The caster's (sample, face) pairs in order: the run on one thread. */
+/* The caster's (sample, face) pairs in order: the run that a spent beam budget redoes. */
 static void trace_caster(trace_tracer *tr, int c, vec3 light, double e)
 {
     if (!trace_begin_caster(tr, c))
@@ -403,9 +403,11 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     if (!trace_grow((void **)&r->scratch->path, &r->scratch->path_capacity, tr.depth + 2L,
                     sizeof *r->scratch->path))
         return diag_fail(d, CX_RUNTIME, "trace: out of memory");
-    int threads = desc->threads;
-    if (threads <= 1 || !trace_parallel(&tr, threads, light, e)) {
-        if (threads > 1 && tr.status == CX_OK) { /* the budget was spent: redo in order */
+    /* One thread too runs as a worker: it takes each face with all its samples, so the later
+     * samples find the first one's seeds in the cache before other faces' paths push them
+     * out (trace_beam.c), and the merge puts the beams in the order of the run below. */
+    if (!trace_parallel(&tr, desc->threads > 1 ? desc->threads : 1, light, e)) {
+        if (tr.status == CX_OK) { /* the budget was spent: redo in order */
             trace_reset_result(r);
             init_tracer(&tr, desc, r, light, e);
         }

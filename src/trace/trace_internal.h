@@ -236,14 +236,15 @@ void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux);
 /* Makes caster c the tracer's current one (trace.c); false when out of memory. */
 bool trace_begin_caster(trace_tracer *tr, int c);
 /* Traces lit face f of the current caster in sample k; e is the light's luminous irradiance.
- * A run on one thread traces every caster's pairs in order: sample by sample, face by face. */
+ * The beams of a run are in the order of its pairs: caster by caster, sample by sample, face
+ * by face (trace_parallel merges them so, and a run redone for its budget traces them so). */
 void trace_pair(trace_tracer *tr, int k, int f, vec3 light, double e);
 /* Empties a result for a new run, keeping its storage (trace.c). */
 void trace_reset_result(trace_result *r);
 
 /* ---- the parallel run (trace_parallel.c) ------------------------------------------------ */
 
-/* Traces every caster's (sample, face) pairs on `threads` workers, each taking the next face
+/* Traces every caster's (sample, face) pairs on `threads` workers (1 included), each taking the next face
  * not yet taken with all its samples, and merges their beams into tr's result in the order the single-threaded run
  * makes (caster, sample, face), their sums and counts into tr. False when the run must be
  * redone on one thread: a worker spent the beam budget, whose cut depends on the order of the
