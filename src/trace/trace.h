@@ -120,9 +120,9 @@ typedef struct trace_result {
     int beam_count, beam_capacity;
     trace_beam *beams; /* grouped by batch, in sample order inside a batch */
     int vertex_count, vertex_capacity;
-    vec3 *vertices; /* beams' own polygons, world space */
+    vec3 *vertices; /* beams' own polygons, world space, each at its beam's vertex_first */
     int event_count, event_capacity;
-    trace_event *events;
+    trace_event *events; /* beams' paths, each at its beam's event_first */
     int batch_count, batch_capacity;
     trace_batch *batches;
     int batch_vertex_count, batch_vertex_capacity;

@@ -199,6 +199,8 @@ typedef struct trace_scratch {
     /* the parallel run (trace_parallel.c): one result per worker thread, kept between runs */
     trace_result *workers;
     int worker_count;
+    int32_t *pair_order; /* a lone worker's beams in the run's order: their indices */
+    int pair_order_capacity;
 } trace_scratch;
 
 /* ---- the run (trace.c) and the beams (trace_beam.c) ----------------------------------- */

@@ -140,12 +140,74 @@ static bool append_beams(trace_tracer *tr, const trace_result *from, int first, 
     return true;
 }
 
+#define SWAP(type, a, b)                                                                           \
+    do {                                                                                           \
+        type swap_tmp = (a);                                                                       \
+        (a) = (b);                                                                                 \
+        (b) = swap_tmp;                                                                            \
+    } while (0)
+
+/* Puts b[0..n) in the order b[order[0]], b[order[1]], … in place, following each cycle of the
+ * permutation once; order is used up (its entries become −1). */
+static void permute_beams(trace_beam *b, int32_t *order, int n)
+{
+    for (int j = 0; j < n; j++) {
+        if (order[j] < 0)
+            continue;
+        trace_beam start = b[j];
+        int at = j;
+        for (;;) {
+            int from = order[at];
+            order[at] = -1;
+            if (from == j) {
+                b[at] = start;
+                break;
+            }
+            b[at] = b[from];
+            at = from;
+        }
+    }
+}
+
+/* A lone worker's result becomes tr's, which hands its storage to the worker for the next
+ * run: only the beams are put in the run's order, in place, and the polygons, labels and
+ * paths they point to stay where they are. */
+static bool take_result(trace_tracer *tr, trace_result *from, const pair_queue *q)
+{
+    trace_result *r = tr->r;
+    SWAP(trace_beam *, r->beams, from->beams);
+    SWAP(int, r->beam_count, from->beam_count);
+    SWAP(int, r->beam_capacity, from->beam_capacity);
+    SWAP(vec3 *, r->vertices, from->vertices);
+    SWAP(int, r->vertex_count, from->vertex_count);
+    SWAP(int, r->vertex_capacity, from->vertex_capacity);
+    SWAP(trace_event *, r->events, from->events);
+    SWAP(int, r->event_count, from->event_count);
+    SWAP(int, r->event_capacity, from->event_capacity);
+    SWAP(int32_t *, tr->s->labels, from->scratch->labels);
+    SWAP(int, tr->s->label_capacity, from->scratch->label_capacity);
+    trace_scratch *s = tr->s;
+    if (!trace_grow((void **)&s->pair_order, &s->pair_order_capacity, r->beam_count,
+                    sizeof *s->pair_order))
+        return trace_out_of_memory(tr);
+    int n = 0;
+    for (long u = 0; u < q->total; u++)
+        for (int i = q->done[u].first; i < q->done[u].end; i++)
+            s->pair_order[n++] = i;
+    permute_beams(r->beams, s->pair_order, n);
+    return true;
+}
+
 /* The workers' results into tr's, pair by pair in the single-threaded run's order. */
 static void merge(trace_tracer *tr, const worker *w, int threads, const pair_queue *q)
 {
-    for (long u = 0; u < q->total && tr->status == CX_OK; u++) {
-        const pair_beams *p = &q->done[u];
-        append_beams(tr, w[p->worker].tr.r, p->first, p->end);
+    if (threads == 1) {
+        take_result(tr, w[0].tr.r, q);
+    } else {
+        for (long u = 0; u < q->total && tr->status == CX_OK; u++) {
+            const pair_beams *p = &q->done[u];
+            append_beams(tr, w[p->worker].tr.r, p->first, p->end);
+        }
     }
     for (int k = 0; k < threads; k++)
         add_counts(tr, &w[k].tr);

@@ -29,6 +29,7 @@ static void scratch_free(trace_scratch *s)
     for (int k = 0; k < s->worker_count; k++)
         trace_result_free(&s->workers[k]);
     free(s->workers);
+    free(s->pair_order);
     free(s->pieces);
     free(s->plane_d);
     free(s->face_centre);

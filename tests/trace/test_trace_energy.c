@@ -210,14 +210,20 @@ static void shapes(void)
     }
 }
 
-static bool same_beam(const trace_beam *a, const trace_beam *b)
+/* The same beam, bit for bit, its polygon and path included (read through vertex_first and
+ * event_first: where in the arrays a run puts them is its own affair). */
+static bool same_beam(const trace_result *ra, const trace_beam *a, const trace_result *rb,
+                      const trace_beam *b)
 {
     return a->sample == b->sample && a->caster == b->caster && a->batch == b->batch &&
-           a->vertex_first == b->vertex_first && a->vertex_count == b->vertex_count &&
-           a->event_first == b->event_first && a->event_count == b->event_count &&
+           a->vertex_count == b->vertex_count && a->event_count == b->event_count &&
            a->reaches_plane == b->reaches_plane && same_point(a->dir, b->dir) &&
            a->flux == b->flux && memcmp(a->stokes, b->stokes, sizeof a->stokes) == 0 &&
-           a->optical_path == b->optical_path;
+           a->optical_path == b->optical_path &&
+           memcmp(ra->vertices + a->vertex_first, rb->vertices + b->vertex_first,
+                  sizeof *ra->vertices * (size_t)a->vertex_count) == 0 &&
+           memcmp(ra->events + a->event_first, rb->events + b->event_first,
+                  sizeof *ra->events * (size_t)a->event_count) == 0;
 }
 
 static bool same_batch(const trace_batch *a, const trace_batch *b)
@@ -236,12 +242,10 @@ static bool same_result(const trace_result *a, const trace_result *b)
         return false;
     int diff = 0;
     for (int i = 0; i < a->beam_count; i++)
-        diff += !same_beam(&a->beams[i], &b->beams[i]);
+        diff += !same_beam(a, &a->beams[i], b, &b->beams[i]);
     for (int i = 0; i < a->batch_count; i++)
         diff += !same_batch(&a->batches[i], &b->batches[i]);
     return diff == 0 &&
-           memcmp(a->vertices, b->vertices, sizeof *a->vertices * (size_t)a->vertex_count) == 0 &&
-           memcmp(a->events, b->events, sizeof *a->events * (size_t)a->event_count) == 0 &&
            memcmp(a->batch_vertices, b->batch_vertices,
                   sizeof *a->batch_vertices * (size_t)a->batch_vertex_count) == 0;
 }
