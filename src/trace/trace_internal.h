@@ -246,11 +246,12 @@ void trace_reset_result(trace_result *r);
 
 /* ---- the parallel run (trace_parallel.c) ------------------------------------------------ */
 
-/* Traces every caster's (sample, face) pairs on `threads` workers (1 included), each taking the next face
- * not yet taken with all its samples, and merges their beams into tr's result in the order the single-threaded run
- * makes (caster, sample, face), their sums and counts into tr. False when the run must be
- * redone on one thread: a worker spent the beam budget, whose cut depends on the order of the
- * whole run (tr's result is then partly filled; tr->status says whether memory ran out). */
+/* Traces every caster's (sample, face) pairs on `threads` workers (one included), each
+ * taking the next face not yet taken with all its samples, and merges their beams into tr's
+ * result in the order of the pairs (caster, sample, face), their sums and counts into tr.
+ * False when the run must be redone in that order: a worker spent the beam budget, whose cut
+ * depends on the order of the whole run (tr's result is then partly filled; tr->status says
+ * whether memory ran out). */
 bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e);
 
 #endif

@@ -1,8 +1,8 @@
-/* The parallel run: the casters' faces go to worker threads one at a time, each to the first
- * worker free (an atomic counter), which traces the face's (caster, sample, face) pairs in
- * sample order; each worker has a result and scratch of its own. The beams are merged
- * afterwards pair by pair in the single-threaded run's order (caster, sample, face), so the
- * beams, paths and batches are the same as on one thread, whichever worker traced what.
+/* The parallel run, on one thread too: the casters' faces go to worker threads one at a time,
+ * each to the first worker free (an atomic counter), which traces the face's (caster, sample,
+ * face) pairs in sample order; each worker has a result and scratch of its own. The beams are
+ * merged afterwards pair by pair in the pairs' order (caster, sample, face), so the beams,
+ * paths and batches are the same on any number of threads, whichever worker traced what.
  * Taking faces as they come keeps every worker busy to the end, also when other work (a CPU
  * device's rendering, a display server) takes a core for part of the run. */
 #include <pthread.h>
@@ -18,7 +18,7 @@ typedef struct pair_beams {
     int worker, first, end;
 } pair_beams;
 
-/* The pairs of all casters, numbered in the single-threaded run's order, and their faces,
+/* The pairs of all casters, numbered in their order (caster, sample, face), and their faces,
  * which the workers take. */
 typedef struct pair_queue {
     const scene *scene;
@@ -198,7 +198,7 @@ static bool take_result(trace_tracer *tr, trace_result *from, const pair_queue *
     return true;
 }
 
-/* The workers' results into tr's, pair by pair in the single-threaded run's order. */
+/* The workers' results into tr's, pair by pair in the pairs' order. */
 static void merge(trace_tracer *tr, const worker *w, int threads, const pair_queue *q)
 {
     if (threads == 1) {
