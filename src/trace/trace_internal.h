@@ -137,6 +137,14 @@ typedef struct trace_edge {
     int32_t lo, hi, slot, face;
 } trace_edge;
 
+/* A worker's result (trace_parallel.c) on cache lines of its own: the workers update their
+ * counts at every beam, and results sharing a line make the cores pass it back and forth.
+ * 128 bytes: a line and the neighbour that x86 prefetchers fetch with it. */
+#define TRACE_CACHE_LINE 128
+typedef struct trace_worker_result {
+    _Alignas(TRACE_CACHE_LINE) trace_result r;
+} trace_worker_result;
+
 /* Scratch kept in trace_result between runs. */
 typedef struct trace_scratch {
     trace_piece *pieces; /* used as a stack */
@@ -197,7 +205,7 @@ typedef struct trace_scratch {
     int32_t *match;
     int match_capacity;
     /* the parallel run (trace_parallel.c): one result per worker thread, kept between runs */
-    trace_result *workers;
+    trace_worker_result *workers;
     int worker_count;
     int32_t *pair_order; /* a lone worker's beams in the run's order: their indices */
     int pair_order_capacity;

@@ -29,8 +29,9 @@ typedef struct pair_queue {
     atomic_long next;        /* the next face to take */
 } pair_queue;
 
+/* On cache lines of its own, like its result: the tracer's sums change at every beam. */
 typedef struct worker {
-    trace_tracer tr;
+    _Alignas(TRACE_CACHE_LINE) trace_tracer tr;
     vec3 light;
     double e;
     int index;
@@ -217,11 +218,12 @@ static bool reserve_workers(trace_scratch *s, int threads)
 {
     if (s->worker_count >= threads)
         return true;
-    trace_result *more = realloc(s->workers, sizeof *more * (size_t)threads);
+    trace_worker_result *more = aligned_alloc(TRACE_CACHE_LINE, sizeof *more * (size_t)threads);
     if (!more)
         return false;
-    for (int k = s->worker_count; k < threads; k++)
-        more[k] = (trace_result){0};
+    for (int k = 0; k < threads; k++)
+        more[k] = k < s->worker_count ? s->workers[k] : (trace_worker_result){0};
+    free(s->workers);
     s->workers = more;
     s->worker_count = threads;
     return true;
@@ -281,7 +283,7 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
     }
     for (int k = 0; k < threads; k++) {
         w[k].light = light, w[k].e = e, w[k].queue = &q;
-        if (!prepare(tr, &w[k], &tr->s->workers[k], k)) {
+        if (!prepare(tr, &w[k], &tr->s->workers[k].r, k)) {
             free_queue(&q);
             return trace_out_of_memory(tr);
         }

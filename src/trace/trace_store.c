@@ -27,7 +27,7 @@ static void scratch_free(trace_scratch *s)
     if (!s)
         return;
     for (int k = 0; k < s->worker_count; k++)
-        trace_result_free(&s->workers[k]);
+        trace_result_free(&s->workers[k].r);
     free(s->workers);
     free(s->pair_order);
     free(s->pieces);
