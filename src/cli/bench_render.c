@@ -224,6 +224,13 @@ static cx_status bench_moving_light(const bench_opts *o, bench_state *b, cx_diag
     size_t per_end = STAGES * (size_t)o->frames;
     double *ms = calloc(2 * per_end, sizeof *ms);
     cx_status s = ms ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
+    gpu_frame_stats warm; /* each end once, untimed: the first use of pipelines and buffers */
+    if (s == CX_OK)
+        s = retrace(b, c.wavelengths, d);
+    if (s == CX_OK)
+        s = gpu_render_plane(&b->renderer, &f, &warm, d);
+    if (s == CX_OK)
+        s = gpu_render_frame(&b->renderer, &f, NULL, &warm, d);
     for (int k = 0; s == CX_OK && k < 2 * o->frames; k++) {
         double a = 0.01 * (k + 1), t0 = now_ms();
         vec3 dir = vec3_make(dir0.x * cos(a) - dir0.z * sin(a), dir0.y,
