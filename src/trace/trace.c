@@ -405,7 +405,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
         return diag_fail(d, CX_RUNTIME, "trace: out of memory");
     /* One thread too runs as a worker: it takes each face with all its samples, so the later
      * samples find the first one's seeds in the cache before other faces' paths push them
-     * out (trace_beam.c), and the merge puts the beams in the order of the run below. */
+     * out (trace_beam.c). The batches put the beams in order whoever traced them. */
     if (!trace_parallel(&tr, desc->threads > 1 ? desc->threads : 1, light, e)) {
         if (tr.status == CX_OK) { /* the budget was spent: redo in order */
             trace_reset_result(r);

@@ -68,7 +68,7 @@ static int compare_beams(const trace_result *r, const uint64_t *hash, int32_t i,
 }
 
 /* Sorts beam indices by compare_beams: a stable radix sort by hash (8 passes of 8 bits; the
- * beams come sample by sample, so equal hashes stay in sample order), then each run of equal
+ * beams of one path come in sample order, so equal hashes stay so), then each run of equal
  * hashes, a few beams long, by the full comparison. Leaves the result in a. */
 static void sort_beams(const trace_result *r, const uint64_t *hash, int32_t *a, int32_t *tmp, int n)
 {

@@ -207,8 +207,6 @@ typedef struct trace_scratch {
     /* the parallel run (trace_parallel.c): one result per worker thread, kept between runs */
     trace_worker_result *workers;
     int worker_count;
-    int32_t *pair_order; /* a lone worker's beams in the run's order: their indices */
-    int pair_order_capacity;
 } trace_scratch;
 
 /* ---- the run (trace.c) and the beams (trace_beam.c) ----------------------------------- */
@@ -246,8 +244,8 @@ void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux);
 /* Makes caster c the tracer's current one (trace.c); false when out of memory. */
 bool trace_begin_caster(trace_tracer *tr, int c);
 /* Traces lit face f of the current caster in sample k; e is the light's luminous irradiance.
- * The beams of a run are in the order of its pairs: caster by caster, sample by sample, face
- * by face (trace_parallel merges them so, and a run redone for its budget traces them so). */
+ * A run redone for its budget traces the pairs caster by caster, sample by sample, face by
+ * face: the order in which the budget's cut is defined. */
 void trace_pair(trace_tracer *tr, int k, int f, vec3 light, double e);
 /* Empties a result for a new run, keeping its storage (trace.c). */
 void trace_reset_result(trace_result *r);
@@ -255,11 +253,11 @@ void trace_reset_result(trace_result *r);
 /* ---- the parallel run (trace_parallel.c) ------------------------------------------------ */
 
 /* Traces every caster's (sample, face) pairs on `threads` workers (one included), each
- * taking the next face not yet taken with all its samples, and merges their beams into tr's
- * result in the order of the pairs (caster, sample, face), their sums and counts into tr.
- * False when the run must be redone in that order: a worker spent the beam budget, whose cut
- * depends on the order of the whole run (tr's result is then partly filled; tr->status says
- * whether memory ran out). */
+ * taking the next face not yet taken with all its samples, and gathers their beams into tr's
+ * result (before trace_build_batches puts them in order), their sums and counts into tr.
+ * False when the run must be redone pair by pair (caster, sample, face): a worker spent the
+ * beam budget, whose cut depends on the order of the whole run (tr's result is then partly
+ * filled; tr->status says whether memory ran out). */
 bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e);
 
 #endif

@@ -1,10 +1,11 @@
 /* The parallel run, on one thread too: the casters' faces go to worker threads one at a time,
  * each to the first worker free (an atomic counter), which traces the face's (caster, sample,
  * face) pairs in sample order; each worker has a result and scratch of its own. The beams are
- * merged afterwards pair by pair in the pairs' order (caster, sample, face), so the beams,
- * paths and batches are the same on any number of threads, whichever worker traced what.
- * Taking faces as they come keeps every worker busy to the end, also when other work (a CPU
- * device's rendering, a display server) takes a core for part of the run. */
+ * merged afterwards pair by pair in the pairs' order (caster, sample, face), and a lone
+ * worker's result is taken whole; trace_build_batches then sorts the beams by path and
+ * sample, so the beams, paths and batches are the same on any number of threads, whichever
+ * worker traced what. Taking faces as they come keeps every worker busy to the end, also when
+ * other work (a CPU device's rendering, a display server) takes a core for part of the run. */
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -148,32 +149,10 @@ static bool append_beams(trace_tracer *tr, const trace_result *from, int first, 
         (b) = swap_tmp;                                                                            \
     } while (0)
 
-/* Puts b[0..n) in the order b[order[0]], b[order[1]], … in place, following each cycle of the
- * permutation once; order is used up (its entries become −1). */
-static void permute_beams(trace_beam *b, int32_t *order, int n)
-{
-    for (int j = 0; j < n; j++) {
-        if (order[j] < 0)
-            continue;
-        trace_beam start = b[j];
-        int at = j;
-        for (;;) {
-            int from = order[at];
-            order[at] = -1;
-            if (from == j) {
-                b[at] = start;
-                break;
-            }
-            b[at] = b[from];
-            at = from;
-        }
-    }
-}
-
 /* A lone worker's result becomes tr's, which hands its storage to the worker for the next
- * run: only the beams are put in the run's order, in place, and the polygons, labels and
- * paths they point to stay where they are. */
-static bool take_result(trace_tracer *tr, trace_result *from, const pair_queue *q)
+ * run: nothing is copied. Its beams stay in the order the worker traced them (face by face,
+ * sample by sample within a face) until trace_build_batches sorts them by what they are. */
+static void take_result(trace_tracer *tr, trace_result *from)
 {
     trace_result *r = tr->r;
     SWAP(trace_beam *, r->beams, from->beams);
@@ -187,23 +166,13 @@ static bool take_result(trace_tracer *tr, trace_result *from, const pair_queue *
     SWAP(int, r->event_capacity, from->event_capacity);
     SWAP(int32_t *, tr->s->labels, from->scratch->labels);
     SWAP(int, tr->s->label_capacity, from->scratch->label_capacity);
-    trace_scratch *s = tr->s;
-    if (!trace_grow((void **)&s->pair_order, &s->pair_order_capacity, r->beam_count,
-                    sizeof *s->pair_order))
-        return trace_out_of_memory(tr);
-    int n = 0;
-    for (long u = 0; u < q->total; u++)
-        for (int i = q->done[u].first; i < q->done[u].end; i++)
-            s->pair_order[n++] = i;
-    permute_beams(r->beams, s->pair_order, n);
-    return true;
 }
 
 /* The workers' results into tr's, pair by pair in the pairs' order. */
 static void merge(trace_tracer *tr, const worker *w, int threads, const pair_queue *q)
 {
     if (threads == 1) {
-        take_result(tr, w[0].tr.r, q);
+        take_result(tr, w[0].tr.r);
     } else {
         for (long u = 0; u < q->total && tr->status == CX_OK; u++) {
             const pair_beams *p = &q->done[u];

@@ -29,7 +29,6 @@ static void scratch_free(trace_scratch *s)
     for (int k = 0; k < s->worker_count; k++)
         trace_result_free(&s->workers[k].r);
     free(s->workers);
-    free(s->pair_order);
     free(s->pieces);
     free(s->plane_d);
     free(s->face_centre);
