@@ -67,29 +67,36 @@ static int compare_beams(const trace_result *r, const uint64_t *hash, int32_t i,
     return (i > j) - (i < j);
 }
 
-/* Sorts beam indices by compare_beams: a stable radix sort by hash (8 passes of 8 bits; the
- * beams of one path come in sample order, so equal hashes stay so), then each run of equal
- * hashes, a few beams long, by the full comparison. Leaves the result in a. */
-static void sort_beams(const trace_result *r, const uint64_t *hash, int32_t *a, int32_t *tmp, int n)
+/* Sorts the beam indices 0..n−1 into a by compare_beams. A stable radix sort (4 passes of 8
+ * bits) of key = the hash's high half << 32 | index orders them by that half, reading the keys
+ * in sequence; each run it leaves equal, a few beams long (one path's samples), is then put in
+ * order by the full comparison. */
+static void sort_beams(const trace_result *r, const uint64_t *hash, uint64_t *key, uint64_t *tmp,
+                       int32_t *a, int n)
 {
-    if (n < 2)
-        return;
-    for (int shift = 0; shift < 64; shift += 8) {
+    for (int i = 0; i < n; i++)
+        key[i] = (hash[i] & 0xffffffff00000000ull) | (uint32_t)i;
+    for (int shift = 32; shift < 64 && n > 1; shift += 8) {
         int count[257] = {0};
         for (int i = 0; i < n; i++)
-            count[((hash[a[i]] >> shift) & 0xff) + 1]++;
-        if (count[((hash[a[0]] >> shift) & 0xff) + 1] == n)
+            count[((key[i] >> shift) & 0xff) + 1]++;
+        if (count[((key[0] >> shift) & 0xff) + 1] == n)
             continue; /* every key has this digit */
         for (int d = 0; d < 256; d++)
             count[d + 1] += count[d];
         for (int i = 0; i < n; i++)
-            tmp[count[(hash[a[i]] >> shift) & 0xff]++] = a[i];
-        memcpy(a, tmp, sizeof *a * (size_t)n);
+            tmp[count[(key[i] >> shift) & 0xff]++] = key[i];
+        uint64_t *t = key;
+        key = tmp;
+        tmp = t;
     }
+    for (int i = 0; i < n; i++)
+        a[i] = (int32_t)(uint32_t)key[i];
     for (int i = 1; i < n; i++) {
         int32_t x = a[i];
         int k = i;
-        while (k > 0 && hash[a[k - 1]] == hash[x] && compare_beams(r, hash, a[k - 1], x) > 0) {
+        while (k > 0 && hash[a[k - 1]] >> 32 == hash[x] >> 32 &&
+               compare_beams(r, hash, a[k - 1], x) > 0) {
             a[k] = a[k - 1];
             k--;
         }
@@ -494,18 +501,20 @@ static bool sort_into_groups(batcher *bt)
 {
     trace_result *r = bt->r;
     trace_scratch *s = bt->s;
-    int n = r->beam_count, cap_tmp = s->order_capacity, cap_hash = s->order_capacity;
+    /* order, hash and the keys share order_capacity: each grows to it from the old one */
+    int n = r->beam_count, old = s->order_capacity, cap_hash = old, cap_keys = old,
+        cap_keys_tmp = old;
     if (!trace_grow((void **)&s->order, &s->order_capacity, n, sizeof *s->order) ||
-        !trace_grow((void **)&s->order_tmp, &cap_tmp, s->order_capacity, sizeof *s->order_tmp) ||
         !trace_grow((void **)&s->hash, &cap_hash, s->order_capacity, sizeof *s->hash) ||
+        !trace_grow((void **)&s->keys, &cap_keys, s->order_capacity, sizeof *s->keys) ||
+        !trace_grow((void **)&s->keys_tmp, &cap_keys_tmp, s->order_capacity,
+                    sizeof *s->keys_tmp) ||
         !trace_grow((void **)&s->beams_tmp, &s->beams_tmp_capacity, r->beam_capacity,
                     sizeof *s->beams_tmp))
         return false;
-    for (int i = 0; i < n; i++) {
-        s->order[i] = i;
+    for (int i = 0; i < n; i++)
         s->hash[i] = signature_hash(r, &r->beams[i]);
-    }
-    sort_beams(r, s->hash, s->order, s->order_tmp, n);
+    sort_beams(r, s->hash, s->keys, s->keys_tmp, s->order, n);
     for (int i = 0; i < n; i++)
         s->beams_tmp[i] = r->beams[s->order[i]];
     trace_beam *t = r->beams;

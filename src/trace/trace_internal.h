@@ -194,8 +194,8 @@ typedef struct trace_scratch {
     int32_t *labels; /* parallel to trace_result.vertices */
     int label_capacity;
     /* batch building */
-    int32_t *order, *order_tmp;
-    uint64_t *hash;
+    int32_t *order;
+    uint64_t *hash, *keys, *keys_tmp; /* keys: the radix sort's (trace_batch.c) */
     int order_capacity;
     trace_beam *beams_tmp;
     int beams_tmp_capacity;

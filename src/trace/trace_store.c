@@ -54,7 +54,8 @@ static void scratch_free(trace_scratch *s)
     free(s->labels);
     free(s->order);
     free(s->hash);
-    free(s->order_tmp);
+    free(s->keys);
+    free(s->keys_tmp);
     free(s->beams_tmp);
     free(s->merged);
     free(s->match);
