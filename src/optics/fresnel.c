@@ -22,19 +22,19 @@ static optics_fresnel fresnel_none(double cos_i)
     return (optics_fresnel){.t_s = 1.0, .t_p = 1.0, .cos_t = cos_i};
 }
 
-/* Total internal reflection, n = n2/n1 < 1, sin θ > n: |r_s| = |r_p| = 1 with
- *     tan(φ_s/2) = √(sin²θ − n²)/cos θ,   tan(φ_p/2) = √(sin²θ − n²)/(n² cos θ).
- * √(sin²θ − n²) = n √(η² sin²θ − 1) with η = 1/n; minus_cos2_t is η² sin²θ − 1 ≥ 0.
- * So φ_s/2 = arg(cos θ + i q) and φ_p/2 = arg(n² cos θ + i q) with q = √(sin²θ − n²), and
- * e^{iδ} = z² / |z|² for z = (cos θ + i q)(n² cos θ − i q): no atan2, cos or sin needed. */
-static optics_fresnel fresnel_tir(double cos_i, double n, double minus_cos2_t)
+/* Total internal reflection, n = n2/n1 < 1, sin θ ≥ n: |r_s| = |r_p| = 1 with
+ *     tan(φ_s/2) = q/cos θ,   tan(φ_p/2) = q/(n² cos θ),   q = √(sin²θ − n²).
+ * So φ_s/2 = arg(cos θ + i q) and φ_p/2 = arg(n² cos θ + i q), and e^{iδ} = z² / |z|² for
+ * z = (cos θ + i q)(n² cos θ − i q): no atan2, cos or sin needed. excess is sin²θ − n² ≥ 0. */
+static optics_fresnel fresnel_tir(double cos_i, double n, double excess)
 {
-    double q = n * sqrt(minus_cos2_t), cp = n * n * cos_i;
+    double q = sqrt(excess), cp = n * n * cos_i;
     double re = cos_i * cp + q * q, im = q * (cp - cos_i), norm = re * re + im * im;
     optics_fresnel f = {.r_s = 1.0, .r_p = 1.0, .cos_ret = 1.0, .tir = true};
     if (norm > 0.0) {
-        f.cos_ret = (re - im) * (re + im) / norm;
-        f.sin_ret = 2.0 * re * im / norm;
+        double inv = 1.0 / norm;
+        f.cos_ret = (re - im) * (re + im) * inv;
+        f.sin_ret = 2.0 * re * im * inv;
     }
     return f;
 }
@@ -58,14 +58,20 @@ optics_fresnel optics_fresnel_dielectric(double cos_i, double n1, double n2)
     cos_i = cos_i > 0.0 ? (cos_i < 1.0 ? cos_i : 1.0) : 0.0; /* also maps NaN to grazing */
     if (n1 == n2)
         return fresnel_none(cos_i);
-    double eta = n1 / n2;
+    /* sin²θi = (1 − cos)(1 + cos): no cancellation at grazing incidence. Total internal
+     * reflection is sin θi ≥ n2/n1, tested on the squares: inside a gem most hits are TIR,
+     * and this way they take one square root and one division. Near the critical angle the
+     * difference is as good as sin²θi and n² are, to an ulp of each. */
+    double eta = n1 / n2, n = n2 / n1;
+    double sin2 = (1.0 - cos_i) * (1.0 + cos_i), excess = sin2 - n * n;
+    if (excess >= 0.0)
+        return fresnel_tir(cos_i, n, excess);
     /* cos²θt = 1 − η² sin²θi = (1 − η sin θi)(1 + η sin θi): no cancellation near the critical
-     * angle beyond the rounding of η sin θi itself; sin²θi = (1 − cos)(1 + cos) likewise. */
-    double eta_sin = eta * sqrt((1.0 - cos_i) * (1.0 + cos_i));
+     * angle beyond the rounding of η sin θi itself. Within rounding of that angle the product
+     * may still come out ≤ 0: cos θt is then 0, the limit both sides share (R = 1). */
+    double eta_sin = eta * sqrt(sin2);
     double cos2_t = (1.0 - eta_sin) * (1.0 + eta_sin);
-    if (cos2_t <= 0.0)
-        return fresnel_tir(cos_i, n2 / n1, -cos2_t);
-    double cos_t = sqrt(cos2_t);
+    double cos_t = cos2_t > 0.0 ? sqrt(cos2_t) : 0.0;
     /* Amplitudes with the cancelling numerators rewritten exactly:
      *   n1 cos θi − n2 cos θt = (n1² − n2²) / (n1 cos θi + n2 cos θt)
      *   n2 cos θi − n1 cos θt = (n1² − n2²)(n1² − cos²θi (n1² + n2²))
