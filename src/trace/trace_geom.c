@@ -24,10 +24,18 @@ static trace_pt2 lerp_pt(const trace_pt2 *p, const trace_pt2 *q, double t, int32
 int trace_clip_halfplane(const trace_pt2 *in, int n, double ax, double ay, double bx, double by,
                          int32_t label, double tol, trace_pt2 *out)
 {
-    double dx = bx - ax, dy = by - ay, eps = -tol * sqrt(dx * dx + dy * dy);
+    double dx = bx - ax, dy = by - ay, eps = 0.0;
     int m = 0, inside = 0;
-    while (inside < n && side_of(ax, ay, dx, dy, &in[inside]) >= eps)
-        inside++;
+    /* eps ≤ 0 is needed only once a vertex lies on the outer side: the scan of a polygon
+     * wholly inside, the common case, does not wait for the square root. */
+    for (; inside < n; inside++) {
+        double s = side_of(ax, ay, dx, dy, &in[inside]);
+        if (s >= 0.0)
+            continue;
+        eps = -tol * sqrt(dx * dx + dy * dy);
+        if (s < eps)
+            break;
+    }
     if (inside == n)
         return -1; /* most lines of a face miss the beam: no copy then */
     double s_a = side_of(ax, ay, dx, dy, &in[0]);
