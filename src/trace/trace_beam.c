@@ -831,11 +831,12 @@ static void propagate(trace_tracer *tr, const inner_beam *b)
     /* Shares of the parent's flux: exact coverage gives covered == whole; rounding (or a
      * coverage gap) is resolved towards handing on no more than the parent had. */
     double denom = fmax(lv.covered, b->whole), handed = 0.0;
+    double share = denom > 0.0 ? b->flux / denom : 0.0; /* flux per unit of ∫ attenuation */
     for (int i = 0; i < count && denom > 0.0; i++) {
         /* hit_face reads the piece only before it traces the reflected beam, whose levels
          * may move the piece stack. */
         const trace_piece *pc = &s->pieces[piece_base + i];
-        double in = b->flux * (pc->pre / denom), out = b->flux * (pc->post / denom);
+        double in = pc->pre * share, out = pc->post * share;
         handed += in;
         trace_sum_add(&tr->absorbed, in - out);
         if (pc->sliver)
