@@ -33,7 +33,7 @@ int trace_clip_halfplane(const trace_pt2 *in, int n, double ax, double ay, doubl
         if (s >= 0.0)
             continue;
         eps = -tol * sqrt(dx * dx + dy * dy);
-        if (s < eps)
+        if (!(s >= eps)) /* as before: a side that is not a number ends the scan */
             break;
     }
     if (inside == n)
