@@ -60,12 +60,14 @@ optics_fresnel optics_fresnel_dielectric(double cos_i, double n1, double n2)
         return fresnel_none(cos_i);
     /* sin²θi = (1 − cos)(1 + cos): no cancellation at grazing incidence. Total internal
      * reflection is sin θi ≥ n2/n1, tested on the squares: inside a gem most hits are TIR,
-     * and this way they take one square root and one division. Near the critical angle the
-     * difference is as good as sin²θi and n² are, to an ulp of each. */
-    double eta = n1 / n2, n = n2 / n1;
+     * and this way they take one square root and two divisions (n2/n1 and fresnel_tir's
+     * norm). Near the critical angle the difference is as good as sin²θi and n² are, to an
+     * ulp of each. */
+    double n = n2 / n1;
     double sin2 = (1.0 - cos_i) * (1.0 + cos_i), excess = sin2 - n * n;
     if (excess >= 0.0)
         return fresnel_tir(cos_i, n, excess);
+    double eta = n1 / n2;
     /* cos²θt = 1 − η² sin²θi = (1 − η sin θi)(1 + η sin θi): no cancellation near the critical
      * angle beyond the rounding of η sin θi itself. Within rounding of that angle the product
      * may still come out ≤ 0: cos θt is then 0, the limit both sides share (R = 1). */
