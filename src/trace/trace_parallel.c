@@ -1,11 +1,12 @@
 /* The parallel run, on one thread too: the casters' faces go to worker threads one at a time,
  * each to the first worker free (an atomic counter), which traces the face's (caster, sample,
- * face) pairs in sample order; each worker has a result and scratch of its own. The beams are
- * merged afterwards pair by pair in the pairs' order (caster, sample, face), and a lone
- * worker's result is taken whole; trace_build_batches then sorts the beams by path and
- * sample, so the beams, paths and batches are the same on any number of threads, whichever
- * worker traced what. Taking faces as they come keeps every worker busy to the end, also when
- * other work (a CPU device's rendering, a display server) takes a core for part of the run. */
+ * face) pairs in sample order; each worker has a result and scratch of its own. The first
+ * worker's result is then taken whole and the others' beams appended to it, in whatever order
+ * they were traced: trace_build_batches sorts the beams by caster, path and sample, which no
+ * two beams share, so the beams, paths and batches are the same on any number of threads,
+ * whichever worker traced what. Taking faces as they come keeps every worker busy to the end,
+ * also when other work (a CPU device's rendering, a display server) takes a core for part of
+ * the run. */
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -14,19 +15,10 @@
 
 #include "trace/trace_internal.h"
 
-/* Where a pair's beams are: which worker traced it, and their range in its result. */
-typedef struct pair_beams {
-    int worker, first, end;
-} pair_beams;
-
-/* The pairs of all casters, numbered in their order (caster, sample, face), and their faces,
- * which the workers take. */
+/* The faces of all casters, numbered in caster order, which the workers take. */
 typedef struct pair_queue {
-    const scene *scene;
-    long total, faces;
-    long *caster_first;      /* [caster_count + 1]: number of caster c's first pair */
+    long faces;
     long *caster_face_first; /* [caster_count + 1]: number of caster c's first face */
-    pair_beams *done;        /* [total] */
     atomic_long next;        /* the next face to take */
 } pair_queue;
 
@@ -35,7 +27,6 @@ typedef struct worker {
     _Alignas(TRACE_CACHE_LINE) trace_tracer tr;
     vec3 light;
     double e;
-    int index;
     pair_queue *queue;
     pthread_t id;
 } worker;
@@ -57,19 +48,14 @@ static void *work(void *arg)
         if (c != w->tr.caster && !trace_begin_caster(&w->tr, c))
             break;
         int f = (int)(u - q->caster_face_first[c]);
-        int faces = q->scene->casters[c].poly.face_count;
-        for (int k = 0; k < samples && w->tr.status == CX_OK; k++) {
-            int first = w->tr.r->beam_count;
+        for (int k = 0; k < samples && w->tr.status == CX_OK; k++)
             trace_pair(&w->tr, k, f, w->light, w->e);
-            q->done[q->caster_first[c] + (long)k * faces + f] =
-                (pair_beams){w->index, first, w->tr.r->beam_count};
-        }
     }
     return NULL;
 }
 
 /* Worker k's tracer: tr's settings, its own result. */
-static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int k)
+static bool prepare(trace_tracer *tr, worker *w, trace_result *r)
 {
     if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
         return false;
@@ -80,7 +66,6 @@ static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int k)
     w->tr = *tr;
     w->tr.r = r, w->tr.s = s, w->tr.st = &r->stats;
     w->tr.caster = -1; /* no caster set up yet */
-    w->index = k;
     w->tr.incident = w->tr.exit = w->tr.on_plane = w->tr.absorbed = w->tr.cutoff =
         (trace_sum){0};
     return true;
@@ -111,34 +96,33 @@ static void add_counts(trace_tracer *tr, const trace_tracer *w)
     a->uncovered_flux += b->uncovered_flux;
 }
 
-/* Appends worker beams [first, end) with their polygons, labels and paths to tr's result. */
-static bool append_beams(trace_tracer *tr, const trace_result *from, int first, int end)
+/* Appends a worker's beams with their polygons, labels and paths to tr's result: its
+ * polygons and paths in one piece each, after tr's. */
+static bool append_beams(trace_tracer *tr, const trace_result *from)
 {
     trace_result *r = tr->r;
-    long vertices = 0, events = 0;
-    for (int i = first; i < end; i++)
-        vertices += from->beams[i].vertex_count, events += from->beams[i].event_count;
-    if (!trace_grow((void **)&r->beams, &r->beam_capacity, (long)r->beam_count + (end - first),
+    if (!trace_grow((void **)&r->beams, &r->beam_capacity, (long)r->beam_count + from->beam_count,
                     sizeof *r->beams) ||
-        !trace_grow((void **)&r->vertices, &r->vertex_capacity, r->vertex_count + vertices,
-                    sizeof *r->vertices) ||
-        !trace_grow((void **)&tr->s->labels, &tr->s->label_capacity, r->vertex_count + vertices,
-                    sizeof *tr->s->labels) ||
-        !trace_grow((void **)&r->events, &r->event_capacity, r->event_count + events,
-                    sizeof *r->events))
+        !trace_grow((void **)&r->vertices, &r->vertex_capacity,
+                    (long)r->vertex_count + from->vertex_count, sizeof *r->vertices) ||
+        !trace_grow((void **)&tr->s->labels, &tr->s->label_capacity,
+                    (long)r->vertex_count + from->vertex_count, sizeof *tr->s->labels) ||
+        !trace_grow((void **)&r->events, &r->event_capacity,
+                    (long)r->event_count + from->event_count, sizeof *r->events))
         return trace_out_of_memory(tr);
-    for (int i = first; i < end; i++) {
+    memcpy(r->vertices + r->vertex_count, from->vertices,
+           sizeof *r->vertices * (size_t)from->vertex_count);
+    memcpy(tr->s->labels + r->vertex_count, from->scratch->labels,
+           sizeof *tr->s->labels * (size_t)from->vertex_count);
+    memcpy(r->events + r->event_count, from->events, sizeof *r->events * (size_t)from->event_count);
+    for (int i = 0; i < from->beam_count; i++) {
         trace_beam b = from->beams[i];
-        memcpy(r->vertices + r->vertex_count, from->vertices + b.vertex_first,
-               sizeof *r->vertices * (size_t)b.vertex_count);
-        memcpy(tr->s->labels + r->vertex_count, from->scratch->labels + b.vertex_first,
-               sizeof *tr->s->labels * (size_t)b.vertex_count);
-        memcpy(r->events + r->event_count, from->events + b.event_first,
-               sizeof *r->events * (size_t)b.event_count);
-        b.vertex_first = r->vertex_count, b.event_first = r->event_count;
-        r->vertex_count += b.vertex_count, r->event_count += b.event_count;
-        r->beams[r->beam_count++] = b;
+        b.vertex_first += r->vertex_count, b.event_first += r->event_count;
+        r->beams[r->beam_count + i] = b;
     }
+    r->beam_count += from->beam_count;
+    r->vertex_count += from->vertex_count;
+    r->event_count += from->event_count;
     return true;
 }
 
@@ -149,7 +133,7 @@ static bool append_beams(trace_tracer *tr, const trace_result *from, int first, 
         (b) = swap_tmp;                                                                            \
     } while (0)
 
-/* A lone worker's result becomes tr's, which hands its storage to the worker for the next
+/* The first worker's result becomes tr's, which hands its storage to the worker for the next
  * run: nothing is copied. Its beams stay in the order the worker traced them (face by face,
  * sample by sample within a face) until trace_build_batches sorts them by what they are. */
 static void take_result(trace_tracer *tr, trace_result *from)
@@ -168,17 +152,12 @@ static void take_result(trace_tracer *tr, trace_result *from)
     SWAP(int, tr->s->label_capacity, from->scratch->label_capacity);
 }
 
-/* The workers' results into tr's, pair by pair in the pairs' order. */
-static void merge(trace_tracer *tr, const worker *w, int threads, const pair_queue *q)
+/* The workers' results into tr's: the first one's taken whole, the others' beams appended. */
+static void merge(trace_tracer *tr, const worker *w, int threads)
 {
-    if (threads == 1) {
-        take_result(tr, w[0].tr.r);
-    } else {
-        for (long u = 0; u < q->total && tr->status == CX_OK; u++) {
-            const pair_beams *p = &q->done[u];
-            append_beams(tr, w[p->worker].tr.r, p->first, p->end);
-        }
-    }
+    take_result(tr, w[0].tr.r);
+    for (int k = 1; k < threads && tr->status == CX_OK; k++)
+        append_beams(tr, w[k].tr.r);
     for (int k = 0; k < threads; k++)
         add_counts(tr, &w[k].tr);
 }
@@ -212,34 +191,21 @@ static void run(worker *w, int threads)
             work(&w[k]);
 }
 
-/* Numbers the pairs: caster c's pair (k, f) is caster_first[c] + k · faces + f; its face f is
- * caster_face_first[c] + f. */
+/* Numbers the faces: caster c's face f is caster_face_first[c] + f. */
 static bool make_queue(const trace_desc *desc, pair_queue *q)
 {
     const scene *sc = desc->scene;
-    *q = (pair_queue){.scene = sc};
-    size_t firsts = (size_t)(sc->caster_count + 1);
-    q->caster_first = malloc(2 * firsts * sizeof *q->caster_first);
-    if (!q->caster_first)
+    *q = (pair_queue){0};
+    q->caster_face_first = malloc((size_t)(sc->caster_count + 1) * sizeof *q->caster_face_first);
+    if (!q->caster_face_first)
         return false;
-    q->caster_face_first = q->caster_first + firsts;
     for (int c = 0; c < sc->caster_count; c++) {
-        q->caster_first[c] = q->total;
         q->caster_face_first[c] = q->faces;
-        q->total += (long)desc->samples->count * sc->casters[c].poly.face_count;
         q->faces += sc->casters[c].poly.face_count;
     }
-    q->caster_first[sc->caster_count] = q->total;
     q->caster_face_first[sc->caster_count] = q->faces;
-    q->done = calloc((size_t)(q->total > 0 ? q->total : 1), sizeof *q->done);
     atomic_init(&q->next, 0);
-    return q->done != NULL;
-}
-
-static void free_queue(pair_queue *q)
-{
-    free(q->caster_first);
-    free(q->done);
+    return true;
 }
 
 bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
@@ -247,13 +213,13 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
     worker w[TRACE_MAX_THREADS];
     pair_queue q;
     if (!make_queue(tr->desc, &q) || !reserve_workers(tr->s, threads)) {
-        free_queue(&q);
+        free(q.caster_face_first);
         return trace_out_of_memory(tr);
     }
     for (int k = 0; k < threads; k++) {
         w[k].light = light, w[k].e = e, w[k].queue = &q;
-        if (!prepare(tr, &w[k], &tr->s->workers[k].r, k)) {
-            free_queue(&q);
+        if (!prepare(tr, &w[k], &tr->s->workers[k].r)) {
+            free(q.caster_face_first);
             return trace_out_of_memory(tr);
         }
     }
@@ -270,8 +236,8 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
      * run on one thread would have cut nothing either. */
     bool ok = tr->status == CX_OK && whole && beams <= tr->max_beams;
     if (ok)
-        merge(tr, w, threads, &q);
-    free_queue(&q);
+        merge(tr, w, threads);
+    free(q.caster_face_first);
     return ok && tr->status == CX_OK;
 }
 

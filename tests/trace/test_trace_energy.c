@@ -82,6 +82,13 @@ static void check_batches(const trace_result *r, const char *what)
         continued += same_path(r, last, &r->beams[b->beam_first]) &&
                      r->beams[b->beam_first].sample == last->sample + 1;
     }
+    /* no two beams share a path and a sample: sorted, such twins would be neighbours. The
+     * order of the beams, and so the result on any number of threads, depends on nothing else. */
+    long twins = 0;
+    for (int i = 1; i < r->beam_count; i++)
+        twins += r->beams[i].sample == r->beams[i - 1].sample &&
+                 same_path(r, &r->beams[i], &r->beams[i - 1]);
+    CHECK(twins == 0);
     CHECK(continued == r->stats.batch_splits);
     CHECK(covered == r->beam_count);
     CHECK(bad == 0);
