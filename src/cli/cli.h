@@ -86,6 +86,9 @@ cx_status cli_caster_iors(const cli_scene_opts *o, const scene *s, optics_ior_mo
 cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optics_ior_model *iors,
                             optics_samples *samples, trace_desc *desc, cx_diag *d);
 
+/* Warns on stderr when the beam budget cut the trace short, with the share of the incident
+ * flux it cut: the result is then not what the depth and cut-off asked for. */
+void cli_warn_budget(const trace_stats *st);
 /* The tracer's stats as JSON members of the object being written: fluxes, energy error,
  * beams, batches, wavelengths (nm), requested and traced samples, options, cut-off counts,
  * the non-convex blends of r's batches on `plane` (trace_nonconvex_blends), trace_ms. Every

@@ -330,10 +330,12 @@ const char *cli_trace_options_help(void)
                  "                       0 = no cut-off)\n"
                  "  --polarization on|off  track Stokes vectors (on, default) or use unpolarised\n"
                  "                       Fresnel averages\n"
-                 "  --max-beams N        exit-beam budget (default %ld); what it cuts is counted\n",
+                 "  --max-beams N        budget: at most N exit beams (default %ld), in\n"
+                 "                       N x %ld bytes of results, which long paths fill\n"
+                 "                       first; what it cuts is counted and warned of\n",
                  REPORT_AUTO_DEFAULT_TOLERANCE, TRACE_MAX_DEPTH, TRACE_DEFAULT_DEPTH,
                  TRACE_DEFAULT_MIN_FLUX,
-                 (long)TRACE_DEFAULT_MAX_BEAMS);
+                 (long)TRACE_DEFAULT_MAX_BEAMS, TRACE_BYTES_PER_BEAM);
     return help;
 }
 
@@ -393,6 +395,15 @@ cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optic
     return CX_OK;
 }
 
+void cli_warn_budget(const trace_stats *st)
+{
+    if (st->cut_by_budget > 0)
+        diag_warn("the beam budget (%ld beams, %.4g MB of results) ran out: %.3g %% of the "
+                  "incident flux was cut off untraced (--max-beams raises it)",
+                  st->max_beams, (double)st->max_bytes * 1e-6,
+                  st->incident_flux > 0.0 ? 100.0 * st->budget_flux / st->incident_flux : 0.0);
+}
+
 void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_samples *samples,
                           const trace_result *r, const scene_plane *plane)
 {
@@ -418,6 +429,7 @@ void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_
     json_kv_int(w, "cut_by_budget", st->cut_by_budget);
     json_kv_number(w, "budget_flux", st->budget_flux);
     json_kv_int(w, "max_beams", st->max_beams);
+    json_kv_int(w, "max_bytes", st->max_bytes);
     json_kv_int(w, "cut_by_sliver", st->cut_by_sliver);
     json_kv_int(w, "missed_plane", st->missed_plane);
     json_kv_int(w, "blend_nonconvex", trace_nonconvex_blends(r, plane));

@@ -188,6 +188,8 @@ static cx_status trace_scene(const render_opts *o, render_run *r, cx_diag *d)
     double t0 = now_ms();
     cx_status s = trace_run(&desc, &r->trace, d);
     r->trace_ms = now_ms() - t0;
+    if (s == CX_OK)
+        cli_warn_budget(&r->trace.stats);
     return s;
 }
 

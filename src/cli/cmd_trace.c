@@ -138,6 +138,7 @@ static cx_status run_trace(const trace_opts *o, const scene *s, cx_diag *d)
     int requested = t->lambda_count ? t->lambda_count : t->wavelengths ? (int)t->wavelengths : 3;
     if (cli_caster_iors(&o->scene, s, &iors, d) == CX_OK &&
         cli_trace_prepare(t, s, iors, &sm, &desc, d) == CX_OK && trace_run(&desc, &r, d) == CX_OK) {
+        cli_warn_budget(&r.stats);
         if (o->json)
             write_json(o, s, &sm, &r);
         else

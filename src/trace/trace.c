@@ -313,18 +313,14 @@ void trace_reset_result(trace_result *r)
     s->pt_count = s->vtx_count = s->piece_count = 0;
 }
 
-/* Bytes one exit beam costs in the result, its polygon (about 8 vertices with labels), path
- * and batch copy included: a generous estimate for sizing the default budget. */
-#define BYTES_PER_BEAM 1024L
-
 /* TRACE_DEFAULT_MAX_BEAMS, or fewer where a quarter of the physical memory would not hold
- * them (at least 10 000). */
+ * their TRACE_BYTES_PER_BEAM each (at least 10 000). */
 static long default_max_beams(void)
 {
     long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
     if (pages <= 0 || page <= 0)
         return TRACE_DEFAULT_MAX_BEAMS;
-    double fit = (double)pages * (double)page / 4.0 / (double)BYTES_PER_BEAM;
+    double fit = (double)pages * (double)page / 4.0 / (double)TRACE_BYTES_PER_BEAM;
     return fit >= (double)TRACE_DEFAULT_MAX_BEAMS ? TRACE_DEFAULT_MAX_BEAMS
            : fit < 10000.0                        ? 10000L
                                                   : (long)fit;
@@ -340,6 +336,7 @@ static void init_tracer(trace_tracer *tr, const trace_desc *desc, trace_result *
                          .status = CX_OK};
     tr->depth = desc->depth > 0 ? desc->depth : TRACE_DEFAULT_DEPTH;
     tr->max_beams = desc->max_beams > 0 ? desc->max_beams : default_max_beams();
+    tr->max_bytes = tr->max_beams * TRACE_BYTES_PER_BEAM;
     tr->polarized = !desc->polarization_off;
     tr->plane = desc->scene->plane;
     double min_flux = desc->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : desc->min_flux;
@@ -370,6 +367,7 @@ static void finish_stats(trace_tracer *tr)
                                                : fabs(trace_sum_value(&bal));
     st->beams = tr->r->beam_count;
     st->max_beams = tr->max_beams;
+    st->max_bytes = tr->max_bytes;
     st->traced_samples = tr->desc->samples->count;
 }
 

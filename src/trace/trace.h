@@ -31,7 +31,10 @@
 
 #define TRACE_DEFAULT_DEPTH 8
 #define TRACE_DEFAULT_MIN_FLUX 1e-6
-#define TRACE_DEFAULT_MAX_BEAMS 1000000L /* about 1 GB of results at most */
+#define TRACE_DEFAULT_MAX_BEAMS 1000000L /* with TRACE_BYTES_PER_BEAM: 1 GB of results at most */
+/* The memory a budget of one beam allows the kept results (trace_desc.max_beams): beams with
+ * long paths or many-sided polygons take more of it than others. */
+#define TRACE_BYTES_PER_BEAM 1024L
 #define TRACE_MAX_DEPTH 1000
 #define TRACE_MAX_THREADS 64
 
@@ -43,11 +46,14 @@ typedef struct trace_desc {
     double min_flux;               /* 0 → default; < 0 → no cut-off. Relative to incident
                                       flux; applies to every beam, inside or exiting */
     bool polarization_off;         /* true: unpolarised averages at every interface */
-    long max_beams;                /* 0 → default: the most exit beams kept; what would
-                                      come after is cut off (the tracer is depth first, so
-                                      a spent budget cuts later faces and samples). The
-                                      default is TRACE_DEFAULT_MAX_BEAMS, lowered to what
-                                      a quarter of the physical memory holds */
+    long max_beams;                /* 0 → default: the most exit beams kept, and the most
+                                      memory they may take, TRACE_BYTES_PER_BEAM per beam
+                                      (deep paths take more than a shallow one's share);
+                                      what would come after is cut off (the tracer is
+                                      depth first, so a spent budget cuts later faces and
+                                      samples). The default is TRACE_DEFAULT_MAX_BEAMS,
+                                      lowered to what a quarter of the physical memory
+                                      holds */
     bool plane_only;               /* true: exit beams that miss the plane are counted (in
                                       exit_flux and missed_plane) but not kept, nor batched:
                                       all a render needs */
@@ -114,6 +120,7 @@ typedef struct trace_stats {
                               faces planar only to float precision; rounding of the coverage) */
     double budget_flux;    /* part of cutoff_flux: what the beam budget (max_beams) cut */
     long max_beams;        /* the budget the run had (the default is derived from memory) */
+    long max_bytes;        /* the memory that budget allows (max_beams × TRACE_BYTES_PER_BEAM) */
 } trace_stats;
 
 typedef struct trace_result {

@@ -238,7 +238,7 @@ static bool too_small(const trace_tracer *tr, double flux)
 }
 static bool budget_spent(const trace_tracer *tr)
 {
-    return tr->r->beam_count >= tr->max_beams;
+    return tr->r->beam_count >= tr->max_beams || trace_kept_bytes(tr->r) >= tr->max_bytes;
 }
 
 /* ---- inside ---------------------------------------------------------------------------- */

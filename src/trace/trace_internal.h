@@ -72,6 +72,17 @@ static inline double trace_sum_value(const trace_sum *s)
     return s->sum + s->comp;
 }
 
+/* The memory a result's exit beams keep once batched, which the budget counts: each beam
+ * with its copy in the sort, its batch and its sort keys; each polygon vertex with its label
+ * and its copy in the batch; each path event. */
+static inline long trace_kept_bytes(const trace_result *r)
+{
+    long keys = (long)(sizeof(int32_t) + 3 * sizeof(uint64_t)); /* order, hash, two radix keys */
+    return (long)r->beam_count * (2 * (long)sizeof(trace_beam) + (long)sizeof(trace_batch) + keys) +
+           (long)r->vertex_count * (2 * (long)sizeof(vec3) + (long)sizeof(int32_t)) +
+           (long)r->event_count * (long)sizeof(trace_event);
+}
+
 /* One step of the FNV-1a hash: h extended by the 32-bit value v. */
 static inline uint64_t trace_fnv1a(uint64_t h, uint32_t v)
 {
@@ -222,7 +233,8 @@ typedef struct trace_tracer {
     double n_in;     /* refractive index inside, at this sample */
     double kappa;    /* attenuation coefficient at this sample, per world unit */
     double flux_min; /* absolute cut-off */
-    long max_beams;
+    /* the budget: the most beams kept, and the most trace_kept_bytes */
+    long max_beams, max_bytes;
     double scale; /* the caster's bounding-box diagonal */
     vec3 e1, e2;  /* cross-section basis of the beam being cut */
     bool polarized;
@@ -255,9 +267,9 @@ void trace_reset_result(trace_result *r);
 /* Traces every caster's (sample, face) pairs on `threads` workers (one included), each
  * taking the next face not yet taken with all its samples, and gathers their beams into tr's
  * result (before trace_build_batches puts them in order), their sums and counts into tr.
- * False when the run must be redone pair by pair (caster, sample, face): a worker spent the
- * beam budget, whose cut depends on the order of the whole run (tr's result is then partly
- * filled; tr->status says whether memory ran out). */
+ * False when the run must be redone pair by pair (caster, sample, face): a worker spent its
+ * share of the budget, whose cut depends on the order of the whole run (tr's result is then
+ * partly filled; tr->status says whether memory ran out). */
 bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e);
 
 #endif

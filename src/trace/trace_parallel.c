@@ -54,8 +54,10 @@ static void *work(void *arg)
     return NULL;
 }
 
-/* Worker k's tracer: tr's settings, its own result. */
-static bool prepare(trace_tracer *tr, worker *w, trace_result *r)
+/* A worker's tracer: tr's settings with a share of its budget, its own result. Together the
+ * workers then keep no more memory than one thread would; one that spends its share has the
+ * run redone in order (trace_parallel). */
+static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int threads)
 {
     if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
         return false;
@@ -66,6 +68,8 @@ static bool prepare(trace_tracer *tr, worker *w, trace_result *r)
     w->tr = *tr;
     w->tr.r = r, w->tr.s = s, w->tr.st = &r->stats;
     w->tr.caster = -1; /* no caster set up yet */
+    w->tr.max_beams = tr->max_beams / threads > 0 ? tr->max_beams / threads : 1;
+    w->tr.max_bytes = tr->max_bytes / threads;
     w->tr.incident = w->tr.exit = w->tr.on_plane = w->tr.absorbed = w->tr.cutoff =
         (trace_sum){0};
     return true;
@@ -218,23 +222,25 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
     }
     for (int k = 0; k < threads; k++) {
         w[k].light = light, w[k].e = e, w[k].queue = &q;
-        if (!prepare(tr, &w[k], &tr->s->workers[k].r)) {
+        if (!prepare(tr, &w[k], &tr->s->workers[k].r, threads)) {
             free(q.caster_face_first);
             return trace_out_of_memory(tr);
         }
     }
     run(w, threads);
-    long beams = 0;
+    long beams = 0, bytes = 0;
     bool whole = true;
     for (int k = 0; k < threads; k++) {
         if (w[k].tr.status != CX_OK)
             tr->status = w[k].tr.status;
         beams += w[k].tr.r->beam_count;
+        bytes += trace_kept_bytes(w[k].tr.r);
         whole = whole && w[k].tr.st->cut_by_budget == 0;
     }
-    /* Each worker had the whole budget: if none spent it and together they kept no more, the
-     * run on one thread would have cut nothing either. */
-    bool ok = tr->status == CX_OK && whole && beams <= tr->max_beams;
+    /* Each worker had a share of the budget: if none spent its share, together they kept
+     * less than the whole (the bytes add up as the beams do), so the run on one thread would
+     * have found the budget unspent at every beam, and cut nothing either. */
+    bool ok = tr->status == CX_OK && whole && beams < tr->max_beams && bytes < tr->max_bytes;
     if (ok)
         merge(tr, w, threads);
     free(q.caster_face_first);

@@ -6,6 +6,7 @@ exactly one line on stderr, within 5 s. --help and --version: exit 0 on stdout.
 
 usage: test_contract.py CAUSTICS TESTDATA_DIR
 """
+import json
 import os
 import re
 import sys
@@ -51,6 +52,17 @@ for args in (["--light-dir", "0,0,0"], ["--light-dir", "nan,1,0"], ["--light-dir
     expect_rejected(["info", valid, *args], " ".join(args))
 expect_rejected(["frobnicate"], "unknown command")
 expect_rejected([], "no command")
+
+# A spent budget: long paths (no flux cut-off, deep) fill its memory long before its beam
+# count; the trace still balances, and one warning line on stderr says what it cut.
+rc, out, err = run("trace", "--depth", "1000", "--min-flux", "0", "--max-beams", "20000",
+                   "--json", timeout=60)
+stats = json.loads(out) if rc == 0 else {}
+check(rc == 0 and stats["cut_by_budget"] > 0 and 0 < stats["beams"] < 20000 and
+      stats["max_bytes"] == 20000 * 1024 and stats["energy_error"] <= 1e-12 and
+      stats["budget_flux"] > 0, f"trace on a spent byte budget: exit {rc}, {out[:300]}")
+check(len(err.strip().splitlines()) == 1 and "beam budget" in err,
+      f"trace on a spent byte budget: stderr {err[:300]}")
 
 rc, out, _ = run("--help")
 check(rc == 0 and "usage" in out, "--help")

@@ -8,6 +8,7 @@
 
 #include "check.h"
 #include "fixtures.h"
+#include "trace/trace_internal.h"
 
 static bool beam_finite(const trace_result *r, const trace_beam *b)
 {
@@ -429,11 +430,48 @@ static void models(const char *dir)
     printf("models: %d traces balanced\n", traced);
 }
 
+/* Deep paths take more than a beam's share of the budget's memory: the bytes bind before the
+ * beam count, the kept results stay within them (past them by the last beam's at most: far
+ * less than 16 kB here), the energy balance closes, and on threads the run is cut as on one. */
+static void byte_budget(void)
+{
+    scene_polyhedron p;
+    random_hull(&p, 16, 1.0, vec3_make(0, 0, 0));
+    fixture f;
+    fixture_init(&f, &p, 2.42, vec3_make(0.3, -1, 0.1), vec3_make(0, 1, 0), -2.0);
+    fixture_samples(&f, 3, NULL);
+    optics_ior_model m = optics_make_khr_ior(2.42, 0.36);
+    trace_desc desc = {.scene = &f.scene,
+                       .samples = &f.samples,
+                       .ior = &m,
+                       .depth = 300,
+                       .min_flux = -1.0,
+                       .max_beams = 4000};
+    trace_result one = {0}, many = {0};
+    cx_diag d = {0};
+    CHECK(trace_run(&desc, &one, &d) == CX_OK);
+    long bytes = trace_kept_bytes(&one);
+    CHECK(one.stats.max_bytes == desc.max_beams * TRACE_BYTES_PER_BEAM);
+    CHECK(one.stats.cut_by_budget > 0 && one.beam_count < desc.max_beams / 2);
+    CHECK(bytes >= one.stats.max_bytes && bytes < one.stats.max_bytes + 16384);
+    check_result(&one, "byte budget");
+    desc.threads = 3;
+    CHECK(trace_run(&desc, &many, &d) == CX_OK);
+    CHECK(same_result(&one, &many) && one.stats.cutoff_flux == many.stats.cutoff_flux);
+    printf("byte budget: %d beams of %ld bytes each on average\n", one.beam_count,
+           bytes / (one.beam_count > 0 ? one.beam_count : 1));
+    trace_result_free(&one);
+    trace_result_free(&many);
+    fixture_free(&f);
+    fixture_free_poly(&p);
+}
+
 int main(int argc, char **argv)
 {
     shapes();
     repeatable();
     threads_match();
+    byte_budget();
     refusals();
     if (argc > 1)
         models(argv[1]);
