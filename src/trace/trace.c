@@ -293,14 +293,15 @@ void trace_pair(trace_tracer *tr, int k, int f, vec3 light, double e)
     }
 }
 
-/* The caster's (sample, face) pairs in order: the run that a spent beam budget redoes. */
+/* The caster's (sample, face) pairs face by face, each face's samples in order, as a lone
+ * worker takes them (trace_parallel.c): the run that a budget spent on threads redoes. */
 static void trace_caster(trace_tracer *tr, int c, vec3 light, double e)
 {
     if (!trace_begin_caster(tr, c))
         return;
     int faces = tr->poly->face_count;
-    for (int k = 0; k < tr->desc->samples->count && tr->status == CX_OK; k++)
-        for (int f = 0; f < faces && tr->status == CX_OK; f++)
+    for (int f = 0; f < faces && tr->status == CX_OK; f++)
+        for (int k = 0; k < tr->desc->samples->count && tr->status == CX_OK; k++)
             trace_pair(tr, k, f, light, e);
 }
 
@@ -405,7 +406,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
      * samples find the first one's seeds in the cache before other faces' paths push them
      * out (trace_beam.c). The batches put the beams in order whoever traced them. */
     if (!trace_parallel(&tr, desc->threads > 1 ? desc->threads : 1, light, e)) {
-        if (tr.status == CX_OK) { /* the budget was spent: redo in order */
+        if (tr.status == CX_OK) { /* the budget was spent on threads: redo in order */
             trace_reset_result(r);
             init_tracer(&tr, desc, r, light, e);
         }

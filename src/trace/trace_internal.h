@@ -256,8 +256,8 @@ void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux);
 /* Makes caster c the tracer's current one (trace.c); false when out of memory. */
 bool trace_begin_caster(trace_tracer *tr, int c);
 /* Traces lit face f of the current caster in sample k; e is the light's luminous irradiance.
- * A run redone for its budget traces the pairs caster by caster, sample by sample, face by
- * face: the order in which the budget's cut is defined. */
+ * A run on one thread traces the pairs caster by caster, face by face, each face's samples in
+ * order: the order in which the budget's cut is defined. */
 void trace_pair(trace_tracer *tr, int k, int f, vec3 light, double e);
 /* Empties a result for a new run, keeping its storage (trace.c). */
 void trace_reset_result(trace_result *r);
@@ -267,9 +267,11 @@ void trace_reset_result(trace_result *r);
 /* Traces every caster's (sample, face) pairs on `threads` workers (one included), each
  * taking the next face not yet taken with all its samples, and gathers their beams into tr's
  * result (before trace_build_batches puts them in order), their sums and counts into tr.
- * False when the run must be redone pair by pair (caster, sample, face): a worker spent its
- * share of the budget, whose cut depends on the order of the whole run (tr's result is then
- * partly filled; tr->status says whether memory ran out). */
+ * False when the run must be redone on one thread, pair by pair in order (caster, face,
+ * sample): one of several workers spent its share of the budget, whose cut depends on the
+ * order of the whole run (tr's result then holds the first worker's storage for the redo,
+ * partly filled; tr->status says whether memory ran out). A lone worker takes the pairs in
+ * that order: its result is the run's, budget spent or not. */
 bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e);
 
 #endif

@@ -55,8 +55,8 @@ static void *work(void *arg)
 }
 
 /* A worker's tracer: tr's settings with a share of its budget, its own result. Together the
- * workers then keep no more memory than one thread would; one that spends its share has the
- * run redone in order (trace_parallel). */
+ * workers then keep no more memory than one thread would; one of several that spends its
+ * share has the run redone in order (trace_parallel). */
 static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int threads)
 {
     if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
@@ -239,10 +239,14 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
     }
     /* Each worker had a share of the budget: if none spent its share, together they kept
      * less than the whole (the bytes add up as the beams do), so the run on one thread would
-     * have found the budget unspent at every beam, and cut nothing either. */
-    bool ok = tr->status == CX_OK && whole && beams < tr->max_beams && bytes < tr->max_bytes;
+     * have found the budget unspent at every beam, and cut nothing either. A lone worker
+     * traced the pairs in that run's order, with the whole budget. */
+    bool ok = tr->status == CX_OK &&
+              (threads == 1 || (whole && beams < tr->max_beams && bytes < tr->max_bytes));
     if (ok)
         merge(tr, w, threads);
+    else
+        take_result(tr, w[0].tr.r); /* the redo fills the storage the first worker grew */
     free(q.caster_face_first);
     return ok && tr->status == CX_OK;
 }
