@@ -179,10 +179,12 @@ static cx_status create_target_image(gpu_renderer *r, cx_diag *d)
     VkMemoryAllocateInfo alloc = {.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
                                   .allocationSize = req.size,
                                   .memoryTypeIndex = (uint32_t)type};
-    if (vk_memory_allocate(ctx, &alloc, &t->image_memory, d) != CX_OK ||
+    cx_diag why = {0};
+    if (vk_memory_allocate(ctx, &alloc, &t->image_memory, &why) != CX_OK ||
         vk_check(vkBindImageMemory(ctx->device, t->image, t->image_memory, 0),
-                 "vkBindImageMemory", d) != CX_OK)
-        return d->status;
+                 "vkBindImageMemory", &why) != CX_OK)
+        return diag_fail(d, why.status, "the %dx%d target (%.0f MiB) does not fit the device (%s)",
+                         r->width, r->height, (double)req.size / 1048576.0, why.message);
     VkImageViewCreateInfo view = {.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
                                   .image = t->image,
                                   .viewType = VK_IMAGE_VIEW_TYPE_2D,
