@@ -497,6 +497,27 @@ static int build_batch(batcher *bt, int first, int count)
     return count;
 }
 
+/* Puts beam order[i] at position i for every i, in place: each cycle of the permutation is
+ * followed once, each beam moved once. Uses order up (it ends as the identity). */
+static void permute_beams(trace_beam *beams, int32_t *order, int n)
+{
+    for (int i = 0; i < n; i++) {
+        if (order[i] == i)
+            continue;
+        trace_beam first = beams[i];
+        for (int j = i;;) {
+            int k = order[j];
+            order[j] = j;
+            if (k == i) {
+                beams[j] = first;
+                break;
+            }
+            beams[j] = beams[k];
+            j = k;
+        }
+    }
+}
+
 static bool sort_into_groups(batcher *bt)
 {
     trace_result *r = bt->r;
@@ -508,19 +529,12 @@ static bool sort_into_groups(batcher *bt)
         !trace_grow((void **)&s->hash, &cap_hash, s->order_capacity, sizeof *s->hash) ||
         !trace_grow((void **)&s->keys, &cap_keys, s->order_capacity, sizeof *s->keys) ||
         !trace_grow((void **)&s->keys_tmp, &cap_keys_tmp, s->order_capacity,
-                    sizeof *s->keys_tmp) ||
-        !trace_grow((void **)&s->beams_tmp, &s->beams_tmp_capacity, r->beam_capacity,
-                    sizeof *s->beams_tmp))
+                    sizeof *s->keys_tmp))
         return false;
     for (int i = 0; i < n; i++)
         s->hash[i] = signature_hash(r, &r->beams[i]);
     sort_beams(r, s->hash, s->keys, s->keys_tmp, s->order, n);
-    for (int i = 0; i < n; i++)
-        s->beams_tmp[i] = r->beams[s->order[i]];
-    trace_beam *t = r->beams;
-    int cap = r->beam_capacity;
-    r->beams = s->beams_tmp, r->beam_capacity = s->beams_tmp_capacity;
-    s->beams_tmp = t, s->beams_tmp_capacity = cap;
+    permute_beams(r->beams, s->order, n);
     return true;
 }
 

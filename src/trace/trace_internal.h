@@ -73,12 +73,12 @@ static inline double trace_sum_value(const trace_sum *s)
 }
 
 /* The memory a result's exit beams keep once batched, which the budget counts: each beam
- * with its copy in the sort, its batch and its sort keys; each polygon vertex with its label
- * and its copy in the batch; each path event. */
+ * with its batch and its sort keys; each polygon vertex with its label and its copy in the
+ * batch; each path event. */
 static inline long trace_kept_bytes(const trace_result *r)
 {
     long keys = (long)(sizeof(int32_t) + 3 * sizeof(uint64_t)); /* order, hash, two radix keys */
-    return (long)r->beam_count * (2 * (long)sizeof(trace_beam) + (long)sizeof(trace_batch) + keys) +
+    return (long)r->beam_count * ((long)sizeof(trace_beam) + (long)sizeof(trace_batch) + keys) +
            (long)r->vertex_count * (2 * (long)sizeof(vec3) + (long)sizeof(int32_t)) +
            (long)r->event_count * (long)sizeof(trace_event);
 }
@@ -208,8 +208,6 @@ typedef struct trace_scratch {
     int32_t *order;
     uint64_t *hash, *keys, *keys_tmp; /* keys: the radix sort's (trace_batch.c) */
     int order_capacity;
-    trace_beam *beams_tmp;
-    int beams_tmp_capacity;
     int32_t *merged; /* three label cycles: the batch's, a merge target, one beam's */
     double *merged_angle;
     int merged_capacity;

@@ -56,7 +56,6 @@ static void scratch_free(trace_scratch *s)
     free(s->hash);
     free(s->keys);
     free(s->keys_tmp);
-    free(s->beams_tmp);
     free(s->merged);
     free(s->match);
     free(s->merged_angle);
