@@ -1,5 +1,6 @@
 /* The renderer's descriptor set, pipeline layout and pipelines. The SPIR-V is embedded at
  * build time (shaders/meson.build). */
+#include <pthread.h>
 #include <stdint.h>
 
 #include "gpu/gpu_internal.h"
@@ -181,6 +182,24 @@ static cx_status create_graphics(const vk_context *ctx, gpu_pipelines *p, vk_sha
 #define CODE(array) VK_SHADER_CODE(array)
 #define FAN VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN
 
+/* sweeps.comp's pipeline, built on a thread of its own while the calling thread builds the
+ * others: on lavapipe it takes about 80 ms of the 120 that all eight take, each built on one
+ * core, so on two cores the renderer is ready about 40 ms sooner. */
+typedef struct sweeps_build {
+    const vk_context *ctx;
+    gpu_pipelines *p;
+    cx_status status;
+    cx_diag d;
+} sweeps_build;
+
+static void *build_sweeps(void *arg)
+{
+    sweeps_build *b = arg;
+    b->status = create_compute(b->ctx, b->p, sweeps_comp_spv, sizeof sweeps_comp_spv,
+                               "sweeps.comp", &b->p->sweeps, &b->d);
+    return NULL;
+}
+
 cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int points_per_pixel,
                                cx_diag *d)
 {
@@ -189,11 +208,17 @@ cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int poin
     VkSpecializationMapEntry entry = {GPU_SPEC_POINTS_PER_PIXEL, 0, sizeof points};
     VkSpecializationInfo spec = {
         .mapEntryCount = 1, .pMapEntries = &entry, .dataSize = sizeof points, .pData = &points};
-    if (create_set_layout(ctx, p, d) != CX_OK || create_set(ctx, p, d) != CX_OK ||
-        create_compute(ctx, p, project_comp_spv, sizeof project_comp_spv, "project.comp",
+    if (create_set_layout(ctx, p, d) != CX_OK || create_set(ctx, p, d) != CX_OK) {
+        gpu_pipelines_destroy(ctx, p);
+        return d->status;
+    }
+    /* The thread writes p->sweeps only, and the calling thread every other handle. */
+    sweeps_build sweeps = {.ctx = ctx, .p = p};
+    pthread_t thread;
+    bool threaded = pthread_create(&thread, NULL, build_sweeps, &sweeps) == 0;
+    cx_status s = CX_OK;
+    if (create_compute(ctx, p, project_comp_spv, sizeof project_comp_spv, "project.comp",
                        &p->project, d) != CX_OK ||
-        create_compute(ctx, p, sweeps_comp_spv, sizeof sweeps_comp_spv, "sweeps.comp",
-                       &p->sweeps, d) != CX_OK ||
         create_compute(ctx, p, compact_comp_spv, sizeof compact_comp_spv, "compact.comp",
                        &p->compact, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), &spec, FAN,
@@ -205,11 +230,17 @@ cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int poin
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(fill_frag_spv), NULL, FAN, "fill",
                         &p->fill, d) != CX_OK ||
         create_graphics(ctx, p, CODE(direct_vert_spv), CODE(direct_frag_spv), NULL,
-                        VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, "direct", &p->direct, d) != CX_OK) {
+                        VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, "direct", &p->direct, d) != CX_OK)
+        s = d->status;
+    if (threaded)
+        pthread_join(thread, NULL);
+    else
+        build_sweeps(&sweeps);
+    if (s == CX_OK && sweeps.status != CX_OK)
+        s = diag_fail(d, sweeps.status, "%s", sweeps.d.message);
+    if (s != CX_OK)
         gpu_pipelines_destroy(ctx, p);
-        return d->status;
-    }
-    return CX_OK;
+    return s;
 }
 
 void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p)

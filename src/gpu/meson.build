@@ -14,7 +14,8 @@ gpu_sources = files(
 gpu_trace_headers = trace_dep.partial_dependency(includes : true, compile_args : true)
 gpu_lib = static_library('cx_gpu', gpu_sources, shader_headers,
   include_directories : [src_inc, shader_inc],
-  dependencies : [common_dep, scene_dep, vulkan_dep, gpu_trace_headers, io_dep, m_dep])
+  dependencies : [common_dep, scene_dep, vulkan_dep, gpu_trace_headers, io_dep, m_dep,
+                  threads_dep])
 gpu_dep = declare_dependency(link_with : gpu_lib,
   include_directories : [src_inc, shader_inc],
   sources : shader_headers,
