@@ -258,15 +258,22 @@ static bool same_result(const trace_result *a, const trace_result *b)
                   sizeof *a->batch_vertices * (size_t)a->batch_vertex_count) == 0;
 }
 
+/* A random 16-point gem of diamond-like glass, lit from above at a slant, in 3 samples. */
+static void random_gem(scene_polyhedron *p, fixture *f, optics_ior_model *m)
+{
+    random_hull(p, 16, 1.0, vec3_make(0, 0, 0));
+    fixture_init(f, p, 2.42, vec3_make(0.3, -1, 0.1), vec3_make(0, 1, 0), -2.0);
+    fixture_samples(f, 3, NULL);
+    *m = optics_make_khr_ior(2.42, 0.36);
+}
+
 /* trace_run twice on the same result gives the same output (storage is reused). */
 static void repeatable(void)
 {
     scene_polyhedron p;
-    random_hull(&p, 16, 1.0, vec3_make(0, 0, 0));
     fixture f;
-    fixture_init(&f, &p, 2.42, vec3_make(0.3, -1, 0.1), vec3_make(0, 1, 0), -2.0);
-    fixture_samples(&f, 3, NULL);
-    optics_ior_model m = optics_make_khr_ior(2.42, 0.36);
+    optics_ior_model m;
+    random_gem(&p, &f, &m);
     trace_desc desc = {.scene = &f.scene, .samples = &f.samples, .ior = &m};
     trace_result a = {0}, b = {0};
     cx_diag d = {0};
@@ -436,11 +443,9 @@ static void models(const char *dir)
 static void byte_budget(void)
 {
     scene_polyhedron p;
-    random_hull(&p, 16, 1.0, vec3_make(0, 0, 0));
     fixture f;
-    fixture_init(&f, &p, 2.42, vec3_make(0.3, -1, 0.1), vec3_make(0, 1, 0), -2.0);
-    fixture_samples(&f, 3, NULL);
-    optics_ior_model m = optics_make_khr_ior(2.42, 0.36);
+    optics_ior_model m;
+    random_gem(&p, &f, &m);
     trace_desc desc = {.scene = &f.scene,
                        .samples = &f.samples,
                        .ior = &m,
