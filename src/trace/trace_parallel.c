@@ -105,6 +105,8 @@ static void add_counts(trace_tracer *tr, const trace_tracer *w)
 static bool append_beams(trace_tracer *tr, const trace_result *from)
 {
     trace_result *r = tr->r;
+    if (from->beam_count == 0) /* its storage may never have been allocated */
+        return true;
     if (!trace_grow((void **)&r->beams, &r->beam_capacity, (long)r->beam_count + from->beam_count,
                     sizeof *r->beams) ||
         !trace_grow((void **)&r->vertices, &r->vertex_capacity,
