@@ -105,6 +105,10 @@ cx_status cli_parse_int(const char *s, long lo, long hi, const char *what, long 
 cx_status cli_parse_doubles(const char *s, int n, const char *what, double *out, cx_diag *d);
 /* The value of option argv[*i]: advances *i, or fails when it is missing. */
 cx_status cli_option_value(int argc, char **argv, int *i, const char **value, cx_diag *d);
+/* An output file named by option `what`, checked before any work is done: it is not a folder,
+ * and its folder exists and can be written to (the file too, where it exists). CX_INPUT
+ * otherwise; a write that fails later still fails as a runtime error. */
+cx_status cli_check_output(const char *path, const char *what, cx_diag *d);
 /* "on" or "off" (*off set accordingly); anything else is CX_INPUT naming the option. */
 cx_status cli_parse_off(const char *v, const char *what, bool *off, cx_diag *d);
 /* analytic | discrete | blend:K (K in 1..GPU_MAX_BLEND_K) | blend (the default K: *blend_k 0). */

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "caustics_config.h"
@@ -52,6 +53,28 @@ cx_status cli_option_value(int argc, char **argv, int *i, const char **value, cx
         return diag_fail(d, CX_INPUT, "option %s needs a value", argv[*i]);
     *i += 1;
     *value = argv[*i];
+    return CX_OK;
+}
+
+cx_status cli_check_output(const char *path, const char *what, cx_diag *d)
+{
+    struct stat st;
+    if (path[0] == '\0')
+        return diag_fail(d, CX_INPUT, "%s: the file name is empty", what);
+    bool exists = stat(path, &st) == 0;
+    if (exists && S_ISDIR(st.st_mode))
+        return diag_fail(d, CX_INPUT, "%s: '%s' is a folder", what, path);
+    if (exists && access(path, W_OK) != 0)
+        return diag_fail(d, CX_INPUT, "%s: cannot write '%s': %s", what, path, strerror(errno));
+    const char *slash = strrchr(path, '/');
+    char folder[4096];
+    int n = !slash          ? snprintf(folder, sizeof folder, ".")
+            : slash == path ? snprintf(folder, sizeof folder, "/")
+                            : snprintf(folder, sizeof folder, "%.*s", (int)(slash - path), path);
+    if (n < 0 || (size_t)n >= sizeof folder)
+        return diag_fail(d, CX_INPUT, "%s: the path is too long", what);
+    if (access(folder, W_OK | X_OK) != 0)
+        return diag_fail(d, CX_INPUT, "%s: cannot create '%s': %s", what, path, strerror(errno));
     return CX_OK;
 }
 

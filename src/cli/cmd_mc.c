@@ -89,14 +89,19 @@ static cx_status parse_word(mc_cli *c, const char *opt, const char *v, cx_diag *
         return parse_seed(v, &c->desc.seed, d);
     } else if (strcmp(opt, "--pfm") == 0) {
         c->pfm = v;
+        return cli_check_output(v, opt, d);
     } else if (strcmp(opt, "--exr") == 0) {
         c->exr = v;
+        return cli_check_output(v, opt, d);
     } else if (strcmp(opt, "--png") == 0) {
         c->png = v;
+        return cli_check_output(v, opt, d);
     } else if (strcmp(opt, "--stderr-pfm") == 0) {
         c->stderr_pfm = v;
+        return cli_check_output(v, opt, d);
     } else if (strcmp(opt, "--stats") == 0) {
         c->stats = v;
+        return cli_check_output(v, opt, d);
     } else {
         return diag_fail(d, CX_INPUT, "mc: unknown option '%s' (try caustics mc --help)", opt);
     }

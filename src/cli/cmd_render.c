@@ -114,7 +114,7 @@ static cx_status parse_valued(const char *arg, const char *v, render_opts *o, cx
     const char **slot = output_slot(arg, o);
     if (slot) {
         *slot = v;
-        return CX_OK;
+        return cli_check_output(v, arg, d);
     }
     if (!strcmp(arg, "--width"))
         return parse_int_option(v, arg, 1, GPU_MAX_IMAGE_SIZE, &o->width, d);
@@ -150,8 +150,10 @@ static cx_status parse_args(int argc, char **argv, render_opts *o, cx_diag *d)
             parse_valued(arg, v, o, d) != CX_OK)
             return d->status;
     }
-    if (!o->png && !o->pfm && !o->exr && !o->stats)
+    if (!o->png && !o->pfm && !o->exr && !o->stats) {
         o->png = RENDER_DEFAULT_PNG;
+        return cli_check_output(o->png, "render", d);
+    }
     return CX_OK;
 }
 

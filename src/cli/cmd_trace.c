@@ -36,7 +36,9 @@ static cx_status parse_option(trace_opts *o, int argc, char **argv, int *i, cx_d
     }
     if (strcmp(a, "--beams") != 0)
         return diag_fail(d, CX_INPUT, "trace: unknown option '%s' (try caustics trace --help)", a);
-    return cli_option_value(argc, argv, i, &o->beams_path, d);
+    if (cli_option_value(argc, argv, i, &o->beams_path, d) != CX_OK)
+        return d->status;
+    return cli_check_output(o->beams_path, a, d);
 }
 
 /* Returns 1 when --help was asked, 0 to go on, -1 on a bad argument (d filled). */

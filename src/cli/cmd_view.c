@@ -110,9 +110,9 @@ static cx_status parse_valued(const char *arg, const char *v, view_desc *o, cx_d
     if (!strcmp(arg, "--gem")) return cli_parse_off(v, arg, &o->gem_off, d);
     if (!strcmp(arg, "--overlay")) return cli_parse_off(v, arg, &o->overlay_off, d);
     if (!strcmp(arg, "--frames")) return parse_count(v, arg, 1, 1000000, &o->frames, d);
-    if (!strcmp(arg, "--screenshot")) { o->screenshot = v; return CX_OK; }
+    if (!strcmp(arg, "--screenshot")) { o->screenshot = v; return cli_check_output(v, arg, d); }
     if (!strcmp(arg, "--script")) { o->script = v; return CX_OK; }
-    if (!strcmp(arg, "--timings")) { o->timings = v; return CX_OK; }
+    if (!strcmp(arg, "--timings")) { o->timings = v; return cli_check_output(v, arg, d); }
     o->has_device = true; /* --device */
     return parse_count(v, arg, 0, 63, &o->device, d);
 }

@@ -64,6 +64,17 @@ check(rc == 0 and stats["cut_by_budget"] > 0 and 0 < stats["beams"] < 20000 and
 check(len(err.strip().splitlines()) == 1 and "beam budget" in err,
       f"trace on a spent byte budget: stderr {err[:300]}")
 
+# An output that cannot be written is refused before any work: exit 2, one line naming it.
+missing = os.path.join(data, "no-such-folder", "out")
+for args, says in ((["render", valid, "-o", missing + ".png"], "cannot create"),
+                   (["render", valid, "--stats", data], "is a folder"),
+                   (["trace", valid, "--beams", missing + ".json"], "cannot create"),
+                   (["mc", valid, "--pfm", missing + ".pfm"], "cannot create"),
+                   (["view", valid, "--screenshot", missing + ".png"], "cannot create")):
+    expect_rejected(args, f"{args[0]} {args[2]} {args[3]}")
+    _, _, err = run(*args)
+    check(says in err and args[3] in err, f"{args[0]} {args[2]}: {err.strip()[:200]}")
+
 rc, out, _ = run("--help")
 check(rc == 0 and "usage" in out, "--help")
 rc, out, _ = run("--version")
