@@ -69,8 +69,24 @@ static cx_status parse_seed(const char *v, unsigned long long *seed, cx_diag *d)
     return CX_OK;
 }
 
+/* Output files: the option's slot, or NULL when opt names none. */
+static const char **output_slot(mc_cli *c, const char *opt)
+{
+    return !strcmp(opt, "--pfm")          ? &c->pfm
+           : !strcmp(opt, "--exr")        ? &c->exr
+           : !strcmp(opt, "--png")        ? &c->png
+           : !strcmp(opt, "--stderr-pfm") ? &c->stderr_pfm
+           : !strcmp(opt, "--stats")      ? &c->stats
+                                          : NULL;
+}
+
 static cx_status parse_word(mc_cli *c, const char *opt, const char *v, cx_diag *d)
 {
+    const char **slot = output_slot(c, opt);
+    if (slot) {
+        *slot = v;
+        return cli_check_output(v, opt, d);
+    }
     if (strcmp(opt, "--polarization") == 0) {
         if (cli_parse_off(v, opt, &c->desc.polarization_off, d) != CX_OK)
             return d->status;
@@ -87,21 +103,6 @@ static cx_status parse_word(mc_cli *c, const char *opt, const char *v, cx_diag *
                                 &c->desc.lambda_nm, d);
     } else if (strcmp(opt, "--seed") == 0) {
         return parse_seed(v, &c->desc.seed, d);
-    } else if (strcmp(opt, "--pfm") == 0) {
-        c->pfm = v;
-        return cli_check_output(v, opt, d);
-    } else if (strcmp(opt, "--exr") == 0) {
-        c->exr = v;
-        return cli_check_output(v, opt, d);
-    } else if (strcmp(opt, "--png") == 0) {
-        c->png = v;
-        return cli_check_output(v, opt, d);
-    } else if (strcmp(opt, "--stderr-pfm") == 0) {
-        c->stderr_pfm = v;
-        return cli_check_output(v, opt, d);
-    } else if (strcmp(opt, "--stats") == 0) {
-        c->stats = v;
-        return cli_check_output(v, opt, d);
     } else {
         return diag_fail(d, CX_INPUT, "mc: unknown option '%s' (try caustics mc --help)", opt);
     }
