@@ -16,18 +16,18 @@
 #include "trace/trace_internal.h"
 
 /* The faces of all casters, numbered in caster order, which the workers take. */
-typedef struct pair_queue {
+typedef struct face_queue {
     long faces;
     long *caster_face_first; /* [caster_count + 1]: number of caster c's first face */
     atomic_long next;        /* the next face to take */
-} pair_queue;
+} face_queue;
 
 /* On cache lines of its own, like its result: the tracer's sums change at every beam. */
 typedef struct worker {
     _Alignas(TRACE_CACHE_LINE) trace_tracer tr;
     vec3 light;
     double e;
-    pair_queue *queue;
+    face_queue *queue;
     pthread_t id;
 } worker;
 
@@ -37,7 +37,7 @@ typedef struct worker {
 static void *work(void *arg)
 {
     worker *w = arg;
-    pair_queue *q = w->queue;
+    face_queue *q = w->queue;
     int c = -1, samples = w->tr.desc->samples->count;
     for (;;) {
         long u = atomic_fetch_add(&q->next, 1);
@@ -198,10 +198,10 @@ static void run(worker *w, int threads)
 }
 
 /* Numbers the faces: caster c's face f is caster_face_first[c] + f. */
-static bool make_queue(const trace_desc *desc, pair_queue *q)
+static bool make_queue(const trace_desc *desc, face_queue *q)
 {
     const scene *sc = desc->scene;
-    *q = (pair_queue){0};
+    *q = (face_queue){0};
     q->caster_face_first = malloc((size_t)(sc->caster_count + 1) * sizeof *q->caster_face_first);
     if (!q->caster_face_first)
         return false;
@@ -217,7 +217,7 @@ static bool make_queue(const trace_desc *desc, pair_queue *q)
 bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
 {
     worker w[TRACE_MAX_THREADS];
-    pair_queue q;
+    face_queue q;
     if (!make_queue(tr->desc, &q) || !reserve_workers(tr->s, threads)) {
         free(q.caster_face_first);
         return trace_out_of_memory(tr);
