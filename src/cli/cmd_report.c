@@ -323,21 +323,13 @@ static report_row frame_row(const char *kind, const char *mode, const report_fra
 
 /* ---- the steps ------------------------------------------------------------------------- */
 
-/* Every traced configuration cuts beams under the same share of its own sample's flux as the
- * default cut-off does at N = 3 (trace_desc.min_flux is relative to the whole incident flux,
- * so a fixed value would cut a growing share of each sample as N grows). */
-static double min_flux_for(int n)
-{
-    return TRACE_DEFAULT_MIN_FLUX * 3.0 / (n > 0 ? n : 1);
-}
-
 static report_frame_desc frame_desc(const report_state *st, int n, int depth, const mode_spec *m)
 {
     return (report_frame_desc){.scene = &st->scene,
                                .ior = st->iors,
                                .wavelengths = n,
                                .depth = depth,
-                               .min_flux = min_flux_for(n),
+                               .min_flux = TRACE_DEFAULT_MIN_FLUX,
                                .integrate = m ? m->integrate : 0,
                                .blend_k = m ? m->blend_k : 0,
                                .extent = st->extent,
@@ -358,8 +350,7 @@ static cx_status file_reference(report_state *st, cx_diag *d)
     return CX_OK;
 }
 
-/* The analytic reference at n samples; the per-beam cut-off shrinks with 1/n so that every
- * sample keeps the default cut-off's share of its own flux. */
+/* The analytic reference at n samples, with the default cut-off (of each sample's own flux). */
 static cx_status reference_frame(report_state *st, int n, report_frame *f, cx_diag *d)
 {
     mode_spec analytic = {.integrate = GPU_INTEGRATE_ANALYTIC};
@@ -774,12 +765,12 @@ static void write_header(FILE *f, const report_state *st)
     fprintf(f,
             "# Error against run time: %s\n\nDevice %s, %dx%d pixels over the plane region "
             "%.6g,%.6g .. %.6g,%.6g, direct light off; times are medians of %d runs "
-            "(Monte Carlo: %d). Every trace cuts beams under %.3g / N of the incident flux "
-            "(the default cut-off's share of each sample at N = 3).\n\n## Reference\n\n",
+            "(Monte Carlo: %d). Every trace cuts beams under %.3g of the incident flux of "
+            "their wavelength sample (the default cut-off).\n\n## Reference\n\n",
             st->scene.path, st->ctx.properties.deviceName, st->renderer.width, st->renderer.height,
             e[0], e[1], e[2], e[3], st->o.repeats,
             st->o.repeats < MC_MAX_REPEATS ? st->o.repeats : MC_MAX_REPEATS,
-            3.0 * TRACE_DEFAULT_MIN_FLUX);
+            TRACE_DEFAULT_MIN_FLUX);
     if (st->o.reference)
         fprintf(f, "From `%s`.\n\n", st->o.reference);
     else
@@ -788,7 +779,7 @@ static void write_header(FILE *f, const report_state *st)
                 "Convergence: from N = %d to N = %d the image "
                 "changes by %.3g relative L2 (mean dE00 %.3g)%s. Traced plane flux %.6g; Monte "
                 "Carlo (largest count, same depth) %.6g +- %.2g.\n\n",
-                st->ref_n, st->ref_depth, min_flux_for(st->ref_n), st->ref_beams, st->ref_ms,
+                st->ref_n, st->ref_depth, TRACE_DEFAULT_MIN_FLUX, st->ref_beams, st->ref_ms,
                 st->ref_n / 2, st->ref_n, st->ref_change, st->ref_change_de,
                 st->ref_change <= REF_CONVERGED ? ", below the 0.02 taken as converged"
                                                 : " — NOT converged",

@@ -260,14 +260,21 @@ static bool setup_caster(trace_tracer *tr, int c)
     return build_neighbours(tr);
 }
 
-/* Flux intercepted by face f of caster c in sample k (0 when the face is not lit). */
-static double face_flux(const trace_desc *desc, int c, int f, int k, vec3 light, double e)
+/* Flux intercepted by face f of caster c per unit of a sample's luminous share (0 when the face
+ * is not lit). */
+static double face_flux_per_luminance(const trace_desc *desc, int c, int f, vec3 light, double e)
 {
     const scene_polyhedron *p = &desc->scene->casters[c].poly;
     double cos_l = vec3_dot(p->face_planes[f].normal, light);
     if (!(cos_l < 0.0))
         return 0.0;
-    return e * desc->samples->luminance[k] * face_area(p, f) * -cos_l;
+    return e * face_area(p, f) * -cos_l;
+}
+
+/* Flux intercepted by face f of caster c in sample k. */
+static double face_flux(const trace_desc *desc, int c, int f, int k, vec3 light, double e)
+{
+    return desc->samples->luminance[k] * face_flux_per_luminance(desc, c, f, light, e);
 }
 
 bool trace_begin_caster(trace_tracer *tr, int c)
@@ -285,6 +292,7 @@ void trace_pair(trace_tracer *tr, int k, int f, vec3 light, double e)
         tr->sample = k;
         tr->n_in = optics_ior(&m, lambda);
         tr->kappa = attenuation_kappa(&desc->scene->casters[tr->caster].material, lambda);
+        tr->flux_min = tr->flux_min_per_luminance * desc->samples->luminance[k];
     }
     double flux = face_flux(desc, tr->caster, f, k, light, e);
     if (flux > 0.0) {
@@ -342,12 +350,12 @@ static void init_tracer(trace_tracer *tr, const trace_desc *desc, trace_result *
     tr->plane = desc->scene->plane;
     double min_flux = desc->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : desc->min_flux;
     if (min_flux > 0.0) {
-        trace_sum total = {0};
+        /* Sample k's incident flux is its luminous share times this sum (face_flux). */
+        trace_sum unit = {0};
         for (int c = 0; c < desc->scene->caster_count; c++)
-            for (int k = 0; k < desc->samples->count; k++)
-                for (int f = 0; f < desc->scene->casters[c].poly.face_count; f++)
-                    trace_sum_add(&total, face_flux(desc, c, f, k, light, e));
-        tr->flux_min = min_flux * trace_sum_value(&total);
+            for (int f = 0; f < desc->scene->casters[c].poly.face_count; f++)
+                trace_sum_add(&unit, face_flux_per_luminance(desc, c, f, light, e));
+        tr->flux_min_per_luminance = min_flux * trace_sum_value(&unit);
     }
 }
 

@@ -30,7 +30,8 @@
 #include "scene/scene.h"
 
 #define TRACE_DEFAULT_DEPTH 8
-#define TRACE_DEFAULT_MIN_FLUX 1e-6
+/* Of each sample's own incident flux: what 1e-6 of the whole cuts from the mean sample at N = 3. */
+#define TRACE_DEFAULT_MIN_FLUX 3e-6
 #define TRACE_DEFAULT_MAX_BEAMS 1000000L /* with TRACE_BYTES_PER_BEAM: 1 GB of results at most */
 /* The memory a budget of one beam allows the kept results (trace_desc.max_beams): beams with
  * long paths or many-sided polygons take more of it than others. */
@@ -43,8 +44,10 @@ typedef struct trace_desc {
     const optics_samples *samples; /* wavelength samples, with their colour weights */
     const optics_ior_model *ior;   /* [caster_count] overrides; NULL = from the materials */
     int depth;                     /* 0 → TRACE_DEFAULT_DEPTH: interactions inside per path */
-    double min_flux;               /* 0 → default; < 0 → no cut-off. Relative to incident
-                                      flux; applies to every beam, inside or exiting */
+    double min_flux;               /* 0 → default; < 0 → no cut-off. Relative to the
+                                      incident flux of the beam's own wavelength sample, so
+                                      each sample is cut alike whatever N is; applies to
+                                      every beam, inside or exiting */
     bool polarization_off;         /* true: unpolarised averages at every interface */
     long max_beams;                /* 0 → default: the most exit beams kept, and the most
                                       memory they may take, TRACE_BYTES_PER_BEAM per beam

@@ -230,7 +230,9 @@ typedef struct trace_tracer {
     int caster, sample, depth, max_face_vertices;
     double n_in;     /* refractive index inside, at this sample */
     double kappa;    /* attenuation coefficient at this sample, per world unit */
-    double flux_min; /* absolute cut-off */
+    /* The absolute cut-off of the current sample: min_flux times that sample's incident flux,
+     * which is its luminous share times the flux per unit share. */
+    double flux_min, flux_min_per_luminance;
     /* the budget: the most beams kept, and the most trace_kept_bytes */
     long max_beams, max_bytes;
     double scale; /* the caster's bounding-box diagonal */

@@ -76,7 +76,7 @@ static void test_model(gpu_renderer *ren, const char *dir, const char *name, lon
     report_frame_desc fd = {.scene = &s,
                             .wavelengths = SAMPLES,
                             .depth = DEPTH,
-                            .min_flux = TRACE_DEFAULT_MIN_FLUX * 3.0 / SAMPLES,
+                            .min_flux = TRACE_DEFAULT_MIN_FLUX,
                             .integrate = GPU_INTEGRATE_ANALYTIC};
     CHECK(report_frame_trace(&fd, &f, &d) == CX_OK &&
           report_frame_render(ren, &fd, &f, &d) == CX_OK);

@@ -246,7 +246,10 @@ static void million_triangles(void)
     CHECK(flat <= 1e-5);
     fixture_init(&f, &p, 1.5, vec3_make(0.3, -1, 0.2), vec3_make(0, 1, 0), -2.0);
     optics_ior_model m = optics_make_khr_ior(1.5, 0.0);
-    trace_desc desc = {.scene = &f.scene, .samples = &f.samples, .ior = &m, .max_beams = 20000};
+    /* A cut-off well below the 5e-6 of the incident flux that each face's beam carries: the
+     * budget, not the cut-off, ends the run. */
+    trace_desc desc = {
+        .scene = &f.scene, .samples = &f.samples, .ior = &m, .max_beams = 20000, .min_flux = 1e-6};
     trace_result r = {0};
     t0 = stiff_now();
     CHECK(stiff_trace(&desc, &r, "10^6 triangles"));

@@ -437,6 +437,54 @@ static void models(const char *dir)
     printf("models: %d traces balanced\n", traced);
 }
 
+/* The share of each sample's exit flux that the default cut-off loses (against a trace cut a
+ * thousand times finer) into loss[0 .. n); returns the share of all the exit flux. */
+static double cutoff_loss(const scene *s, int n, double *loss)
+{
+    optics_samples sm;
+    cx_diag d = {0};
+    CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = n}, &d) == CX_OK);
+    double exit[2][64] = {{0}}, all[2] = {0};
+    for (int fine = 0; fine < 2; fine++) {
+        trace_desc desc = {.scene = s, .samples = &sm, .min_flux = fine ? 1e-3 * TRACE_DEFAULT_MIN_FLUX : 0.0};
+        trace_result r = {0};
+        CHECK(trace_run(&desc, &r, &d) == CX_OK && r.stats.cut_by_budget == 0);
+        for (int i = 0; i < r.beam_count; i++)
+            exit[fine][r.beams[i].sample] += r.beams[i].flux;
+        all[fine] = r.stats.exit_flux;
+        trace_result_free(&r);
+    }
+    for (int k = 0; k < n; k++)
+        loss[k] = 1.0 - exit[0][k] / exit[1][k];
+    optics_samples_deinit(&sm);
+    return 1.0 - all[0] / all[1];
+}
+
+/* The flux cut-off is a share of each beam's own sample's incident flux, so on the brilliant
+ * every sample loses about the same share of its exit flux to it (a cut-off relative to the
+ * whole incident flux cut the red sample of three 18 times deeper than the green one, in
+ * share, and so shifted the caustic's colours), and that share does not grow with N (the
+ * same cut-off would have cut each of N samples N/3 times deeper than at N = 3). */
+static void cutoff_per_sample(const char *dir)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/brilliant.gltf", dir);
+    scene s;
+    cx_diag d = {0};
+    CHECK(scene_load(path, &(scene_load_desc){0}, &s, &d) == CX_OK);
+    double loss3[3], loss12[12];
+    double all3 = cutoff_loss(&s, 3, loss3), all12 = cutoff_loss(&s, 12, loss12);
+    double lo = loss3[0], hi = loss3[0];
+    for (int k = 1; k < 3; k++)
+        lo = fmin(lo, loss3[k]), hi = fmax(hi, loss3[k]);
+    CHECK(lo > 0.0 && hi <= 1.5 * lo);
+    CHECK(all3 > 0.0 && all12 >= all3 / 1.5 && all12 <= 1.5 * all3);
+    printf("cut-off: samples of N = 3 lose %.3g %%, %.3g %%, %.3g %% of their exit flux; all "
+           "%.3g %% at N = 3, %.3g %% at N = 12\n",
+           100 * loss3[0], 100 * loss3[1], 100 * loss3[2], 100 * all3, 100 * all12);
+    scene_free(&s);
+}
+
 /* Deep paths take more than a beam's share of the budget's memory: the bytes bind before the
  * beam count, the kept results stay within them (past them by the last beam's at most: far
  * less than 16 kB here), the energy balance closes, and on threads the run is cut as on one. */
@@ -478,7 +526,9 @@ int main(int argc, char **argv)
     threads_match();
     byte_budget();
     refusals();
-    if (argc > 1)
+    if (argc > 1) {
         models(argv[1]);
+        cutoff_per_sample(argv[1]);
+    }
     return check_finish();
 }
