@@ -86,9 +86,13 @@ cx_status cli_caster_iors(const cli_scene_opts *o, const scene *s, optics_ior_mo
 cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optics_ior_model *iors,
                             optics_samples *samples, trace_desc *desc, cx_diag *d);
 
+/* The share of the incident flux, in %, that the flux cut-off may cut before it is warned of. */
+#define CLI_WARN_DIM_PERCENT 1.0
 /* Warns on stderr when the beam budget cut the trace short, with the share of the incident
- * flux it cut: the result is then not what the depth and cut-off asked for. */
-void cli_warn_budget(const trace_stats *st);
+ * flux it cut: the result is then not what the depth and cut-off asked for; and when the flux
+ * cut-off cut more than CLI_WARN_DIM_PERCENT of it, as on casters of many small faces, whose
+ * beams each carry little. st is the stats of a run of desc. */
+void cli_warn_cutoff(const trace_desc *desc, const trace_stats *st);
 /* The tracer's stats as JSON members of the object being written: fluxes, energy error,
  * beams, batches, wavelengths (nm), requested and traced samples, options, cut-off counts,
  * the non-convex blends of r's batches on `plane` (trace_nonconvex_blends), trace_ms. Every

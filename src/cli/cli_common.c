@@ -418,13 +418,19 @@ cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optic
     return CX_OK;
 }
 
-void cli_warn_budget(const trace_stats *st)
+void cli_warn_cutoff(const trace_desc *desc, const trace_stats *st)
 {
+    double min_flux = desc->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : desc->min_flux;
+    double percent = st->incident_flux > 0.0 ? 100.0 / st->incident_flux : 0.0;
     if (st->cut_by_budget > 0)
         diag_warn("the beam budget (%ld beams, %.4g MB of results) ran out: %.3g %% of the "
                   "incident flux was cut off untraced (--max-beams raises it)",
-                  st->max_beams, (double)st->max_bytes * 1e-6,
-                  st->incident_flux > 0.0 ? 100.0 * st->budget_flux / st->incident_flux : 0.0);
+                  st->max_beams, (double)st->max_bytes * 1e-6, percent * st->budget_flux);
+    if (percent * st->dim_flux > CLI_WARN_DIM_PERCENT)
+        diag_warn("the flux cut-off (%g of each sample's incident flux) cut off %.3g %% of the "
+                  "incident flux, in %ld beams (a lower --min-flux traces them: on casters of "
+                  "many small faces every beam is dim)",
+                  min_flux, percent * st->dim_flux, st->cut_by_flux);
 }
 
 void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_samples *samples,
@@ -451,6 +457,9 @@ void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_
     json_kv_int(w, "cut_by_flux", st->cut_by_flux);
     json_kv_int(w, "cut_by_budget", st->cut_by_budget);
     json_kv_number(w, "budget_flux", st->budget_flux);
+    json_kv_number(w, "depth_flux", st->depth_flux);
+    json_kv_number(w, "dim_flux", st->dim_flux);
+    json_kv_number(w, "sliver_flux", st->sliver_flux);
     json_kv_int(w, "max_beams", st->max_beams);
     json_kv_int(w, "max_bytes", st->max_bytes);
     json_kv_int(w, "cut_by_sliver", st->cut_by_sliver);

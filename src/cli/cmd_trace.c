@@ -86,10 +86,12 @@ static void print_summary(const trace_opts *o, const scene *s, const optics_samp
     printf("flux: incident %.9g = exit %.9g (plane %.9g) + absorbed %.9g + cut off %.9g\n",
            st->incident_flux, st->exit_flux, st->plane_flux, st->absorbed_flux, st->cutoff_flux);
     printf("energy error: %.3g (relative)\n", st->energy_error);
-    printf("cut: %ld by depth, %ld by flux, %ld by budget, %ld slivers; %ld beams miss the "
-           "plane\n",
-           st->cut_by_depth, st->cut_by_flux, st->cut_by_budget, st->cut_by_sliver,
-           st->missed_plane);
+    double percent = st->incident_flux > 0.0 ? 100.0 / st->incident_flux : 0.0;
+    printf("cut: %ld by depth (%.3g %% of the incident flux), %ld by flux (%.3g %%), %ld by "
+           "budget (%.3g %%), %ld slivers (%.3g %%), uncovered %.3g %%; %ld beams miss the plane\n",
+           st->cut_by_depth, percent * st->depth_flux, st->cut_by_flux, percent * st->dim_flux,
+           st->cut_by_budget, percent * st->budget_flux, st->cut_by_sliver,
+           percent * st->sliver_flux, percent * st->uncovered_flux, st->missed_plane);
     printf("trace: %.3f ms\n", st->trace_ms);
 }
 
@@ -140,7 +142,7 @@ static cx_status run_trace(const trace_opts *o, const scene *s, cx_diag *d)
     int requested = t->lambda_count ? t->lambda_count : t->wavelengths ? (int)t->wavelengths : 3;
     if (cli_caster_iors(&o->scene, s, &iors, d) == CX_OK &&
         cli_trace_prepare(t, s, iors, &sm, &desc, d) == CX_OK && trace_run(&desc, &r, d) == CX_OK) {
-        cli_warn_budget(&r.stats);
+        cli_warn_cutoff(&desc, &r.stats);
         if (o->json)
             write_json(o, s, &sm, &r);
         else

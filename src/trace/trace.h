@@ -122,6 +122,10 @@ typedef struct trace_stats {
     double uncovered_flux; /* part of cutoff_flux: beam parts no face receives (cracks between
                               faces planar only to float precision; rounding of the coverage) */
     double budget_flux;    /* part of cutoff_flux: what the beam budget (max_beams) cut */
+    /* The other parts of cutoff_flux, by cause (with uncovered_flux and budget_flux they sum
+     * to it, to rounding): the beams cut by depth, by the flux cut-off (min_flux), and the
+     * pieces too thin to trace */
+    double depth_flux, dim_flux, sliver_flux;
     long max_beams;        /* the budget the run had (the default is derived from memory) */
     long max_bytes;        /* the memory that budget allows (max_beams × TRACE_BYTES_PER_BEAM) */
 } trace_stats;

@@ -167,13 +167,17 @@ static int world_polygon(trace_tracer *tr, const trace_vtx *v, int n)
     return m;
 }
 
-/* Counts flux that is not traced further. */
+/* Counts flux that is not traced further, under the cause that `counter` counts. */
 static void cut(trace_tracer *tr, double flux, long *counter)
 {
+    trace_stats *st = tr->st;
     trace_sum_add(&tr->cutoff, flux);
     (*counter)++;
-    if (counter == &tr->st->cut_by_budget)
-        tr->st->budget_flux += flux;
+    double *part = counter == &st->cut_by_depth    ? &st->depth_flux
+                   : counter == &st->cut_by_flux   ? &st->dim_flux
+                   : counter == &st->cut_by_budget ? &st->budget_flux
+                                                   : &st->sliver_flux;
+    *part += flux;
 }
 
 static bool reserve_exit(trace_tracer *tr, int n, int event_count)

@@ -94,6 +94,9 @@ static void add_counts(trace_tracer *tr, const trace_tracer *w)
     a->cut_by_flux += b->cut_by_flux;
     a->cut_by_budget += b->cut_by_budget;
     a->budget_flux += b->budget_flux;
+    a->depth_flux += b->depth_flux;
+    a->dim_flux += b->dim_flux;
+    a->sliver_flux += b->sliver_flux;
     a->cut_by_sliver += b->cut_by_sliver;
     a->missed_plane += b->missed_plane;
     a->flood_fallbacks += b->flood_fallbacks;

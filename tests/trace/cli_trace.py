@@ -49,6 +49,23 @@ if d:
     check(d["traced_samples"] == 3 and d["requested_samples"] == 3, "brilliant traces 3 samples")
     check(d["beams"] > 0 and d["batches"] > 0, "brilliant has beams and batches")
     check(d["depth"] == 8 and d["polarization"] == "on", "defaults reported")
+    parts = sum(d[k] for k in ("depth_flux", "dim_flux", "budget_flux", "sliver_flux",
+                               "uncovered_flux"))
+    check(abs(parts - d["cutoff_flux"]) <= 1e-12 * d["incident_flux"],
+          "the cut-off's parts by cause sum to cutoff_flux")
+
+# the flux cut-off is warned of where it cuts more than 1 % of the incident flux, not below
+for args, share_above in (([], False), (["--min-flux", "1e-3"], True)):
+    p = run(brilliant, *args, "--json")
+    check(p.returncode == 0, f"trace {args} exits 0")
+    if p.returncode != 0:
+        continue
+    d = json.loads(p.stdout)
+    above = d["dim_flux"] > 0.01 * d["incident_flux"]
+    warned = "flux cut-off" in p.stderr
+    check(above == share_above and warned == above,
+          f"trace {args}: dim_flux {d['dim_flux'] / d['incident_flux']:.3g} of the incident "
+          f"flux, warned: {warned}")
 
 # options change what they say they change
 d = trace_json(brilliant, "--lambdas", "450,550,650,700", "--depth", "12", "--polarization", "off",

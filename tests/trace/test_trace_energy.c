@@ -111,6 +111,17 @@ static void check_result(const trace_result *r, const char *what)
     CHECK(st->plane_flux <= st->exit_flux * (1 + 1e-15));
     /* beam parts no face receives: only cracks of float-precision faces (the models) */
     CHECK(st->uncovered_flux <= 1e-6 * st->incident_flux);
+    /* the cut-off by cause: each part counted once, so the parts make the whole */
+    double parts[] = {st->depth_flux, st->dim_flux, st->budget_flux, st->sliver_flux,
+                      st->uncovered_flux};
+    double sum = 0.0;
+    for (int i = 0; i < 5; i++) {
+        CHECK(parts[i] >= -1e-15 * st->incident_flux);
+        sum += parts[i];
+    }
+    CHECK(fabs(sum - st->cutoff_flux) <= 1e-12 * st->incident_flux);
+    CHECK((st->cut_by_depth > 0) == (st->depth_flux > 0.0) &&
+          (st->cut_by_budget > 0) == (st->budget_flux > 0.0));
     if (st->energy_error > 1e-12 || bad)
         fprintf(stderr, "%s: energy error %.3g, %d bad beams\n", what, st->energy_error, bad);
     check_batches(r, what);
@@ -422,6 +433,7 @@ static void models(const char *dir)
                       trace_run(&desc, &again, &td) == CX_OK && same_result(&r, &again));
                 desc.threads = 3;
                 CHECK(trace_run(&desc, &again, &td) == CX_OK && same_result(&r, &again));
+                check_result(&again, path); /* the workers' counts and sums merged */
                 trace_result_free(&again);
             } else {
                 printf("%s: not traced: %s\n", e->d_name, td.message);
