@@ -702,10 +702,24 @@ static int walk_start(trace_tracer *tr, int f, vec3 d, int steps)
     return *o;
 }
 
+/* Queues face g for the flood unless it has been queued or cannot receive part of the beam. */
+static inline void flood_queue(trace_tracer *tr, const level *lv, int g, int *tail)
+{
+    trace_scratch *s = tr->s;
+    if (g >= 0 && s->stamp[g] != s->stamp_now && front_candidate(tr, lv, g)) {
+        s->stamp[g] = s->stamp_now;
+        s->queue[(*tail)++] = g;
+    }
+}
+
 /* The pieces tile the beam's cross-section like the faces tile the object's far side, so
  * from a face that receives part of the beam (seed) a flood fill across the face edges that
- * the pieces were cut by finds every piece, with one clip per piece. */
-static void flood_pieces(trace_tracer *tr, level *lv, int seed)
+ * the pieces were cut by finds every piece, with one clip per piece. With every_edge, the
+ * flood crosses every edge of every face it reaches that could receive part of the beam
+ * (front_candidate), a piece there or not: so it also crosses where a piece was too thin to
+ * keep, and still reaches each face that receives part of the beam, since those faces' parts
+ * tile the beam's convex cross-section, without a clip by every face of the caster. */
+static void flood_pieces(trace_tracer *tr, level *lv, int seed, bool every_edge)
 {
     trace_scratch *s = tr->s;
     const scene_polyhedron *p = tr->poly;
@@ -714,16 +728,16 @@ static void flood_pieces(trace_tracer *tr, level *lv, int seed)
     s->stamp[seed] = s->stamp_now;
     while (head < tail) {
         int g = s->queue[head++], n = add_piece(tr, lv, g);
-        const trace_pt2 *pc = n > 0 ? s->pts + s->pieces[s->piece_count - 1].first : NULL;
-        for (int i = 0; i < n; i++) {
-            if ((pc[i].label >> 16) != event)
-                continue;
-            int nb = s->neighbour[p->face_first[g] + (pc[i].label & 0xffff)];
-            if (nb >= 0 && s->stamp[nb] != s->stamp_now && front_candidate(tr, lv, nb)) {
-                s->stamp[nb] = s->stamp_now;
-                s->queue[tail++] = nb;
-            }
+        const int32_t *across = s->neighbour + p->face_first[g];
+        if (every_edge) {
+            for (int j = 0; j < p->face_vertex_count[g]; j++)
+                flood_queue(tr, lv, across[j], &tail);
+            continue;
         }
+        const trace_pt2 *pc = n > 0 ? s->pts + s->pieces[s->piece_count - 1].first : NULL;
+        for (int i = 0; i < n; i++)
+            if ((pc[i].label >> 16) == event)
+                flood_queue(tr, lv, across[pc[i].label & 0xffff], &tail);
     }
 }
 
@@ -774,8 +788,8 @@ static int cut_pieces(trace_tracer *tr, level *lv)
     uint64_t key = lv->b->key;
     size_t slot = (size_t)((key * 0x9e3779b97f4a7c15ull) >> (64 - TRACE_SEED_BITS));
     bool cached = s->seed_keys[slot] == key && s->seed_faces[slot] < faces;
+    int seed;
     for (;;) {
-        int seed;
         if (cached) {
             seed = s->seed_faces[slot];
         } else {
@@ -789,7 +803,7 @@ static int cut_pieces(trace_tracer *tr, level *lv)
             }
         }
         if (seed >= 0 && front_candidate(tr, lv, seed))
-            flood_pieces(tr, lv, seed);
+            flood_pieces(tr, lv, seed, false);
         order_pieces(tr, lv, first_piece);
         if (!cached || lv->covered >= (1.0 - 1e-6) * lv->b->whole)
             break;
@@ -798,19 +812,25 @@ static int cut_pieces(trace_tracer *tr, level *lv)
         s->stamp_now++; /* unmarks the faces the flood visited */
         cached = false;
     }
-    /* No face past the centroid, or the flood fill left a real part of the beam uncovered (a
-     * piece it had to cross was too thin to keep): every face then gets its clip. Smaller
-     * gaps are cracks: faces stored in float coordinates are planar to ~1e-8 of the object's
-     * size only, and a beam cut at one face can overhang the next by that much; the full
-     * scan would not cover it either. Its flux is counted (uncovered_flux). */
+    /* The flood fill left a real part of the beam uncovered (a piece it had to cross was too
+     * thin to keep): the flood is redone across every edge, which reaches every face that
+     * receives part of the beam; with no face past the centroid, every face gets its clip.
+     * What stays uncovered is cracks: faces stored in float coordinates are planar to ~1e-8
+     * of the object's size only, and a beam cut at one face can overhang the next by that
+     * much (on a caster of many small faces, by more than 1e-6 of a beam). No clip covers
+     * them, and their flux is counted (uncovered_flux). */
     if (!(lv->covered >= (1.0 - 1e-6) * lv->b->whole)) {
         s->pt_count = first_pt;
         s->piece_count = first_piece;
+        s->stamp_now++;
         tr->st->flood_fallbacks++;
-        for (int g = 0; g < tr->poly->face_count; g++)
-            if (front_candidate(tr, lv, g))
-                add_piece(tr, lv, g);
-        order_pieces(tr, lv, first_piece); /* in face order already: sums covered */
+        if (seed >= 0 && front_candidate(tr, lv, seed))
+            flood_pieces(tr, lv, seed, true);
+        else
+            for (int g = 0; g < tr->poly->face_count; g++)
+                if (front_candidate(tr, lv, g))
+                    add_piece(tr, lv, g);
+        order_pieces(tr, lv, first_piece);
     }
     return s->piece_count - first_piece;
 }
