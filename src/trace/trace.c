@@ -204,11 +204,6 @@ static bool build_neighbours(trace_tracer *tr)
     return true;
 }
 
-static int start_bins(const scene_polyhedron *p)
-{
-    return p->face_count <= TRACE_START_BIN_FACES ? TRACE_START_BINS * TRACE_START_BINS : 1;
-}
-
 /* Moves the caster's geometry next to the origin (precision far from it) and sizes scratch. */
 static bool setup_caster(trace_tracer *tr, int c)
 {
@@ -222,7 +217,6 @@ static bool setup_caster(trace_tracer *tr, int c)
     tr->origin = vec3_scale(vec3_add(lo, hi), 0.5);
     tr->scale = vec3_length(vec3_sub(hi, lo));
     int cap_radius = s->face_capacity;
-    s->start_bins = start_bins(p);
     if (!trace_grow((void **)&s->face_centre, &s->face_capacity, p->face_count,
                     sizeof *s->face_centre) ||
         !trace_grow((void **)&s->face_radius, &cap_radius, s->face_capacity,
@@ -230,9 +224,7 @@ static bool setup_caster(trace_tracer *tr, int c)
         !trace_grow((void **)&s->local, &s->local_capacity, p->vertex_count, sizeof *s->local) ||
         !trace_grow((void **)&s->proj, &s->proj_capacity, 2L * p->vertex_count, sizeof *s->proj) ||
         !trace_grow((void **)&s->vstamp, &s->vstamp_capacity, p->vertex_count, sizeof *s->vstamp) ||
-        !trace_grow((void **)&s->plane_d, &s->plane_capacity, p->face_count, sizeof *s->plane_d) ||
-        !trace_grow((void **)&s->walk_starts, &s->walk_start_capacity,
-                    (long)p->face_count * s->start_bins, sizeof *s->walk_starts))
+        !trace_grow((void **)&s->plane_d, &s->plane_capacity, p->face_count, sizeof *s->plane_d))
         return trace_out_of_memory(tr);
     for (int i = 0; i < p->vertex_count; i++)
         s->local[i] = vec3_sub(p->vertices[i], tr->origin);
@@ -247,8 +239,6 @@ static bool setup_caster(trace_tracer *tr, int c)
     if (!trace_grow((void **)&s->face_xy, &s->face_xy_capacity, 2L * (tr->max_face_vertices + 1),
                     sizeof *s->face_xy))
         return trace_out_of_memory(tr);
-    for (long i = 0; i < (long)p->face_count * s->start_bins; i++)
-        s->walk_starts[i] = TRACE_START_UNKNOWN; /* found when first needed (trace_beam.c) */
     if (!s->seed_keys) {
         s->seed_keys = calloc(TRACE_SEED_SLOTS, sizeof *s->seed_keys);
         s->seed_faces = calloc(TRACE_SEED_SLOTS, sizeof *s->seed_faces);
@@ -257,7 +247,7 @@ static bool setup_caster(trace_tracer *tr, int c)
     }
     /* FNV-1a's offset basis, made this run's own by a multiple of an odd constant */
     s->seed_root = 14695981039346656037ull ^ (++s->seed_runs * 0x9e3779b97f4a7c15ull);
-    return build_neighbours(tr);
+    return build_neighbours(tr) && trace_build_radial(tr);
 }
 
 /* Flux intercepted by face f of caster c per unit of a sample's luminous share (0 when the face

@@ -665,41 +665,90 @@ static int exit_face_walk(const trace_tracer *tr, vec3 c, vec3 d, int g, int ste
     return -1;
 }
 
-/* Where the walk for a beam that starts on face f heading along d begins. Beams inside head
- * away from the face they start on, so the walk begins across the caster: on the face where a
- * ray from f's centre in about d's direction leaves. The inward directions are binned by their
- * components along f's plane, TRACE_START_BINS² bins (one, along the inward normal, on casters
- * with very many faces), and each bin's face is found by one walk from f the first time a beam
- * needs it in this run (f itself when that walk fails). On the brilliant a walk from there
- * takes 2.5 steps on average, one from f about 4.5. */
-static int walk_start(trace_tracer *tr, int f, vec3 d, int steps)
+/* ---- where the walks start ---------------------------------------------------------------- */
+
+/* A walk from a face across the caster takes steps in proportion to the square root of the
+ * face count: about 4.5 on the brilliant, hundreds on a mesh of 10⁶ triangles. A cube map of
+ * directions u from the caster's centre holds the face where the ray along u leaves; a
+ * beam's walk starts at the face of the direction to where its ray leaves the sphere around
+ * the caster, which on a round caster is next to the face it leaves by. The map has about
+ * one cell per face (at least 24), built by walks from the neighbouring cell's face, a few
+ * steps each. */
+
+/* The cell of direction u (any length): side 0..5 for +x, −x, +y, −y, +z, −z, then the
+ * other two components (y, z for x; z, x for y; x, y for z) over the largest one. */
+static long radial_cell(vec3 u, int m)
+{
+    double ax = fabs(u.x), ay = fabs(u.y), az = fabs(u.z), big, a, b;
+    int side;
+    if (ax >= ay && ax >= az)
+        side = u.x < 0.0, big = ax, a = u.y, b = u.z;
+    else if (ay >= az)
+        side = 2 + (u.y < 0.0), big = ay, a = u.z, b = u.x;
+    else
+        side = 4 + (u.z < 0.0), big = az, a = u.x, b = u.y;
+    if (!(big > 0.0))
+        return 0;
+    int i = (int)((a / big + 1.0) * 0.5 * m), j = (int)((b / big + 1.0) * 0.5 * m);
+    i = i < 0 ? 0 : i >= m ? m - 1 : i;
+    j = j < 0 ? 0 : j >= m ? m - 1 : j;
+    return ((long)side * m + i) * m + j;
+}
+
+/* The direction through the centre of a cell (radial_cell's inverse). */
+static vec3 radial_direction(long cell, int m)
+{
+    int side = (int)(cell / ((long)m * m)), i = (int)(cell / m % m), j = (int)(cell % m);
+    double a = (i + 0.5) * 2.0 / m - 1.0, b = (j + 0.5) * 2.0 / m - 1.0;
+    double one = side % 2 ? -1.0 : 1.0;
+    vec3 u = side < 2 ? vec3_make(one, a, b) : side < 4 ? vec3_make(b, one, a) : vec3_make(a, b, one);
+    return vec3_normalize(u);
+}
+
+bool trace_build_radial(trace_tracer *tr)
 {
     trace_scratch *s = tr->s;
-    const int k = TRACE_START_BINS;
-    vec3 n = tr->poly->face_planes[f].normal, t1 = {0, 0, 0}, t2 = t1;
-    int ia = 0, ib = 0, bin = 0;
-    if (s->start_bins > 1) {
-        cross_section_basis(n, &t1, &t2);
-        ia = (int)((vec3_dot(d, t1) + 1.0) * 0.5 * k);
-        ib = (int)((vec3_dot(d, t2) + 1.0) * 0.5 * k);
-        ia = ia < 0 ? 0 : ia >= k ? k - 1 : ia;
-        ib = ib < 0 ? 0 : ib >= k ? k - 1 : ib;
-        bin = ia * k + ib;
+    const scene_polyhedron *p = tr->poly;
+    int m = (int)ceil(sqrt(p->face_count / 6.0));
+    long cells = 6L * m * m;
+    if (!trace_grow((void **)&s->radial, &s->radial_capacity, cells, sizeof *s->radial))
+        return trace_out_of_memory(tr);
+    vec3 c = vec3_make(0, 0, 0);
+    for (int v = 0; v < p->vertex_count; v++)
+        c = vec3_add(c, s->local[v]);
+    c = vec3_scale(c, 1.0 / p->vertex_count);
+    double r2 = 0.0;
+    for (int v = 0; v < p->vertex_count; v++) {
+        vec3 e = vec3_sub(s->local[v], c);
+        r2 = fmax(r2, vec3_dot(e, e));
     }
-    int32_t *o = &s->walk_starts[(long)f * s->start_bins + bin];
-    if (*o == TRACE_START_UNKNOWN) {
-        /* the bin's centre direction (the inward normal with one bin) */
-        double a = s->start_bins > 1 ? (ia + 0.5) * 2.0 / k - 1.0 : 0.0;
-        double b = s->start_bins > 1 ? (ib + 0.5) * 2.0 / k - 1.0 : 0.0;
-        double r2 = a * a + b * b, keep = r2 > 0.98 ? sqrt(0.98 / r2) : 1.0;
-        a *= keep, b *= keep;
-        vec3 dir = vec3_scale(n, -sqrt(1.0 - a * a - b * b));
-        if (s->start_bins > 1)
-            dir = vec3_madd(vec3_madd(dir, t1, a), t2, b);
-        int g = exit_face_walk(tr, s->face_centre[f], dir, f, steps);
-        *o = g >= 0 ? g : f;
+    s->radial_centre = c;
+    s->radial_radius = sqrt(r2);
+    s->radial_side = m;
+    int steps = 64 + 4 * (int)sqrt((double)p->face_count), last = 0;
+    for (long cell = 0; cell < cells; cell++) {
+        /* from the cell before in the row, or the row before's first, or the last one */
+        int start = cell % m > 0                   ? s->radial[cell - 1]
+                    : cell % ((long)m * m) >= m ? s->radial[cell - m]
+                                                  : last;
+        vec3 u = radial_direction(cell, m);
+        int g = exit_face_walk(tr, c, u, start, steps);
+        if (g < 0)
+            g = exit_face(tr, c, u, -1);
+        s->radial[cell] = last = g >= 0 ? g : start;
     }
-    return *o;
+    return true;
+}
+
+/* The walk's start for a beam inside through c along d. */
+static int radial_start(const trace_tracer *tr, vec3 c, vec3 d)
+{
+    const trace_scratch *s = tr->s;
+    vec3 o = vec3_sub(c, s->radial_centre);
+    double b = vec3_dot(o, d), r = s->radial_radius;
+    double disc = b * b - (vec3_dot(o, o) - r * r);
+    double t = -b + sqrt(disc > 0.0 ? disc : 0.0);
+    return s->radial[radial_cell(vec3_madd(o, d, t), s->radial_side)];
 }
 
 /* Queues face g for the flood unless it has been queued or cannot receive part of the beam. */
@@ -793,8 +842,7 @@ static int cut_pieces(trace_tracer *tr, level *lv)
         if (cached) {
             seed = s->seed_faces[slot];
         } else {
-            seed = exit_face_walk(tr, c, lv->b->dir,
-                                  walk_start(tr, lv->b->face, lv->b->dir, steps), steps);
+            seed = exit_face_walk(tr, c, lv->b->dir, radial_start(tr, c, lv->b->dir), steps);
             if (seed < 0)
                 seed = exit_face(tr, c, lv->b->dir, lv->b->face);
             if (seed >= 0) {

@@ -18,11 +18,6 @@
  * identify "the same" edge in the beams of different wavelengths. */
 #define TRACE_LABEL(event, edge) ((int32_t)(((uint32_t)(event) << 16) | (uint32_t)(edge)))
 #define TRACE_MAX_FACE_EDGES 65535
-#define TRACE_START_UNKNOWN (-2)
-/* Inward directions per face are binned TRACE_START_BINS × TRACE_START_BINS for the walks'
- * starts, on casters of at most TRACE_START_BIN_FACES faces (one bin beyond). */
-#define TRACE_START_BINS 4
-#define TRACE_START_BIN_FACES 65536
 /* Slots of the seed cache (trace_scratch.seed_keys): 2^TRACE_SEED_BITS. */
 #define TRACE_SEED_BITS 16
 #define TRACE_SEED_SLOTS (1 << TRACE_SEED_BITS)
@@ -175,9 +170,14 @@ typedef struct trace_scratch {
     int stamp_capacity;
     int32_t *vstamp; /* per vertex: projected for the beam with this stamp */
     int vstamp_capacity;
-    int32_t *walk_starts; /* per face and direction bin: where the walks from it start
-                             (trace_beam.c), TRACE_START_UNKNOWN until a beam needs it */
-    int walk_start_capacity, start_bins;
+    /* Where the walks start (trace_beam.c): per cell of a cube map of directions u
+     * (radial_side² cells on each of its 6 sides), the face where the ray from radial_centre
+     * (the mean of the vertices, inside) along u leaves; radial_radius is the distance from
+     * there to the farthest vertex. */
+    int32_t *radial;
+    int radial_capacity, radial_side;
+    vec3 radial_centre;
+    double radial_radius;
     /* The seed face of the last beam traced along each path, direct mapped by a hash of the
      * path (TRACE_SEED_SLOTS, 0 = empty): the beams of the other wavelength samples take the
      * same paths, and their floods start at that face. Every caster's run starts the hashes
@@ -253,6 +253,9 @@ static inline bool trace_out_of_memory(trace_tracer *tr)
 /* Lit face f of the current caster receives `flux`: its external reflection leaves, the
  * refracted beam is traced through the caster. */
 void trace_enter_face(trace_tracer *tr, int f, vec3 light, double flux);
+/* Builds the cube map of walk starts (trace_scratch.radial) of the current caster, once its
+ * neighbours are known; false when out of memory. */
+bool trace_build_radial(trace_tracer *tr);
 /* Makes caster c the tracer's current one (trace.c); false when out of memory. */
 bool trace_begin_caster(trace_tracer *tr, int c);
 /* Traces lit face f of the current caster in sample k; e is the light's luminous irradiance.

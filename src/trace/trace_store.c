@@ -32,7 +32,7 @@ static void scratch_free(trace_scratch *s)
     free(s->pieces);
     free(s->plane_d);
     free(s->face_centre);
-    free(s->walk_starts);
+    free(s->radial);
     free(s->seed_keys);
     free(s->seed_faces);
     free(s->neighbour);

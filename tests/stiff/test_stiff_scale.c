@@ -188,8 +188,9 @@ static long max_rss_kb(void)
 }
 
 /* 10⁶ triangles: the build merges the quads into faces, and the trace under a beam budget of
- * 20 000 cuts the rest, counted, with the balance closed. Time and peak memory are printed;
- * the bound asserted is generous (sanitizer builds are ~10× slower). */
+ * 20 000 cuts the rest, counted, with the balance closed; then the mesh is traced whole. Time
+ * and peak memory are printed; the bounds asserted are generous (sanitizer builds are ~10×
+ * slower). */
 static void million_triangles(void);
 
 /* A 60 × 120 sphere (7000 faces, found by walking) traced whole: the walk's seeds let the
@@ -264,6 +265,22 @@ static void million_triangles(void)
            tris, p.face_count, flat, build_s, trace_s, r.beam_count, r.stats.cut_by_budget,
            r.stats.cutoff_flux / r.stats.incident_flux, r.stats.budget_flux / r.stats.incident_flux,
            r.stats.flood_fallbacks, r.stats.energy_error, max_rss_kb() / 1024);
+    /* Traced whole at the default cut-off: the walks start next to where they end (a cube
+     * map of exit faces), and a beam whose flood fill met a piece too thin to keep is flooded
+     * again across every edge, not clipped by all 433 394 faces (each took a minute here). */
+    desc.max_beams = 0;
+    desc.min_flux = 0.0;
+    t0 = stiff_now();
+    cx_diag td = {0};
+    CHECK(trace_run(&desc, &r, &td) == CX_OK);
+    trace_s = stiff_now() - t0;
+    CHECK(r.stats.cut_by_budget == 0 && r.stats.energy_error <= 1e-12);
+    /* cracks: the merged faces are flat to 2e-6 only, and the beams are face-sized */
+    CHECK(r.stats.uncovered_flux <= 1e-3 * r.stats.incident_flux);
+    CHECK(trace_s < 30.0);
+    printf("traced whole: %.2f s, %d beams, %ld refloods, uncovered %.2g, energy error %.2g\n",
+           trace_s, r.beam_count, r.stats.flood_fallbacks,
+           r.stats.uncovered_flux / r.stats.incident_flux, r.stats.energy_error);
     trace_result_free(&r);
     fixture_free(&f);
     scene_polyhedron_free(&p);
