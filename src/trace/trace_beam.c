@@ -538,17 +538,11 @@ static void piece_integrals(trace_tracer *tr, const level *lv, trace_piece *pc)
                      : trace_polygon_transmitted(p, pc->count, tr->kappa, pc->path, &pc->mean_path);
 }
 
+/* The clip buffers for a beam of m vertices (the pieces' room is made as each is cut). */
 static bool reserve_level(trace_tracer *tr, int m)
 {
     trace_scratch *s = tr->s;
-    const scene_polyhedron *poly = tr->poly;
     long clip = (long)m + tr->max_face_vertices + 2;
-    long pts = (long)s->pt_count + m + (long)poly->face_count * (m + 1) +
-               (long)poly->face_count * tr->max_face_vertices;
-    if (!trace_grow((void **)&s->pts, &s->pt_capacity, pts, sizeof *s->pts) ||
-        !trace_grow((void **)&s->pieces, &s->piece_capacity,
-                    (long)s->piece_count + poly->face_count, sizeof *s->pieces))
-        return trace_out_of_memory(tr);
     if (clip > s->clip_capacity) {
         int cap_b = s->clip_capacity;
         if (!trace_grow((void **)&s->clip_a, &s->clip_capacity, clip, sizeof *s->clip_a) ||
@@ -571,10 +565,19 @@ static bool front_candidate(const trace_tracer *tr, const level *lv, int g)
              cy - r >= lv->hi[1]);
 }
 
-/* Clips the beam by face g and records the piece; returns its vertex count (0: none). */
+/* Clips the beam by face g and records the piece; returns its vertex count (0: none). The
+ * room for it is made first: a piece has at most the beam's vertices and the face's, and
+ * room for a piece per face of the caster would take a caster of 10⁶ faces gigabytes. */
 static int add_piece(trace_tracer *tr, level *lv, int g)
 {
     trace_scratch *s = tr->s;
+    if (!trace_grow((void **)&s->pts, &s->pt_capacity,
+                    (long)s->pt_count + lv->b->count + tr->max_face_vertices + 1, sizeof *s->pts) ||
+        !trace_grow((void **)&s->pieces, &s->piece_capacity, (long)s->piece_count + 1,
+                    sizeof *s->pieces)) {
+        trace_out_of_memory(tr);
+        return 0;
+    }
     bool whole;
     int n = clip_by_face(tr, lv->p_first, lv->b->count, g, lv->b->hits + 1, lv->lo, lv->hi, &whole);
     if (n == 0)

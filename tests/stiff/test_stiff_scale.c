@@ -278,6 +278,10 @@ static void million_triangles(void)
     /* cracks: the merged faces are flat to 2e-6 only, and the beams are face-sized */
     CHECK(r.stats.uncovered_flux <= 1e-3 * r.stats.incident_flux);
     CHECK(trace_s < 30.0);
+    /* Room for the pieces is made as each is cut: it took 6.4 GB (the tests fill what they
+     * allocate, MALLOC_PERTURB_) when each level of the depth-first trace made room for a piece
+     * on every face. */
+    CHECK(max_rss_kb() < 2L * 1024 * 1024);
     printf("traced whole: %.2f s, %d beams, %ld refloods, uncovered %.2g, energy error %.2g\n",
            trace_s, r.beam_count, r.stats.flood_fallbacks,
            r.stats.uncovered_flux / r.stats.incident_flux, r.stats.energy_error);
