@@ -121,4 +121,16 @@ cx_status cli_parse_integrate(const char *v, const char *what, gpu_integrate *mo
 /* 1 when arg is -h or --help. */
 bool cli_is_help(const char *arg);
 
+/* A progress bar on stderr for long work: drawn only where stderr is a terminal, from half a
+ * second into the work, at most ten times a second, with the time left; erased by
+ * cli_progress_end, so that what follows starts on a clean line. */
+typedef struct cli_progress {
+    const char *what;
+    double t0, last;
+    bool tty, shown;
+} cli_progress;
+void cli_progress_begin(cli_progress *p, const char *what);
+void cli_progress_update(cli_progress *p, double fraction); /* fraction of the work done */
+void cli_progress_end(cli_progress *p);
+
 #endif

@@ -235,6 +235,11 @@ static cx_status choose_extent(mc_cli *c, cx_diag *d)
     return CX_OK;
 }
 
+static void mc_progress(void *user, long long started, long long total)
+{
+    cli_progress_update(user, total > 0 ? (double)started / (double)total : 0.0);
+}
+
 static cx_status run_mc(mc_cli *c, scene *s, cx_diag *d)
 {
     double t0 = wall_ms();
@@ -244,7 +249,13 @@ static cx_status run_mc(mc_cli *c, scene *s, cx_diag *d)
     c->desc.scene = s;
     c->desc.ior = ior;
     mc_image img = {0};
-    if (choose_extent(c, d) == CX_OK && mc_run(&c->desc, &img, d) == CX_OK) {
+    cli_progress bar;
+    cli_progress_begin(&bar, "mc");
+    c->desc.progress = mc_progress;
+    c->desc.progress_user = &bar;
+    cx_status run = choose_extent(c, d) == CX_OK ? mc_run(&c->desc, &img, d) : d->status;
+    cli_progress_end(&bar);
+    if (run == CX_OK) {
         double total_ms = wall_ms() - t0;
         printf("mc: %lld photons, plane flux %.9g +- %.3g lm of %.9g entering, %.1f ms "
                "(%.3g photons/s)\n", img.photons, img.plane_flux, img.plane_flux_stderr,

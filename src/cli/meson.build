@@ -1,6 +1,7 @@
 cli_sources = files(
   'main.c',
   'cli_common.c',
+  'cli_progress.c',
   'cmd_info.c',
   'cmd_trace.c',
   'cmd_render.c',

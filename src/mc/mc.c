@@ -42,6 +42,10 @@ typedef struct mc_job {
     long long batch_photons;
     atomic_llong next_block;
     block_stats *stats;        /* [block_count] */
+    long long photons_before;  /* in the batches before this one */
+    long long photons;         /* in all of them */
+    void (*progress)(void *user, long long started, long long total);
+    void *progress_user;
 } mc_job;
 
 static double now_ms(void)
@@ -102,15 +106,25 @@ static void run_block(mc_job *j, long long k)
     j->stats[k] = st;
 }
 
-static void *worker(void *arg)
+/* Runs blocks until none is left; the calling thread also reports progress. */
+static void work(mc_job *j, bool report)
 {
-    mc_job *j = arg;
     for (;;) {
         long long k = atomic_fetch_add(&j->next_block, 1);
         if (k >= j->block_count)
-            return NULL;
+            return;
+        if (report && j->progress) {
+            long long started = k * MC_BLOCK_PHOTONS;
+            j->progress(j->progress_user, j->photons_before + started, j->photons);
+        }
         run_block(j, k);
     }
+}
+
+static void *worker(void *arg)
+{
+    work(arg, false);
+    return NULL;
 }
 
 static void run_threads(mc_job *j, int threads)
@@ -123,7 +137,7 @@ static void run_threads(mc_job *j, int threads)
     for (; started < threads - 1; started++)
         if (pthread_create(&tid[started], NULL, worker, j) != 0)
             break;
-    worker(j); /* the calling thread works too; it finishes what failed threads left */
+    work(j, true); /* the calling thread works too; it finishes what failed threads left */
     for (int t = 0; t < started; t++)
         pthread_join(tid[t], NULL);
 }
@@ -380,6 +394,7 @@ static cx_status run_batches(mc_job *j, const mc_image *img, int threads, int ba
             memset(j->stats, 0, sizeof *j->stats * (size_t)j->block_count);
         fold_batch(j, s, photon_flux, (double)photons);
         block_first += j->block_count;
+        j->photons_before += j->batch_photons;
     }
     free(j->stats);
     return d->status;
@@ -401,7 +416,13 @@ static cx_status run_world(const mc_desc *desc, const mc_world *w, mc_image *img
     if (extent_is_zero(img->extent) && pilot_extent(w, desc->seed, img->extent, d) != CX_OK)
         return d->status;
     mc_sums s = {.bounds = {INFINITY, INFINITY, -INFINITY, -INFINITY}};
-    mc_job j = {.w = w, .seed = desc->seed, .width = width, .height = height};
+    mc_job j = {.w = w,
+                .seed = desc->seed,
+                .width = width,
+                .height = height,
+                .photons = img->photons,
+                .progress = desc->progress,
+                .progress_user = desc->progress_user};
     memcpy(j.extent, img->extent, sizeof j.extent);
     j.units_per_colour = MC_FIXED_UNITS / (6.0 * (w->xyz_bound > 0.0 ? w->xyz_bound : 1.0));
     size_t n = 3u * (size_t)width * (size_t)height;

@@ -56,6 +56,10 @@ typedef struct mc_desc {
      * plane hits within 50 caster sizes of the shadow, widened by 10 %. */
     double extent[4];
     int batches;                 /* independent batches for the noise estimate, 0 → 16 */
+    /* Called now and then on the calling thread, as blocks of photons start, with the photons
+     * started so far and the total; NULL → not called. */
+    void (*progress)(void *user, long long started, long long total);
+    void *progress_user;
 } mc_desc;
 
 typedef struct mc_image {
