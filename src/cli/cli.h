@@ -90,8 +90,9 @@ cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optic
 #define CLI_WARN_DIM_PERCENT 1.0
 /* Warns on stderr when the beam budget cut the trace short, with the share of the incident
  * flux it cut: the result is then not what the depth and cut-off asked for; and when the flux
- * cut-off cut more than CLI_WARN_DIM_PERCENT of it, as on casters of many small faces, whose
- * beams each carry little. st is the stats of a run of desc. */
+ * cut-off cut more than CLI_WARN_DIM_PERCENT of it: on casters of many small faces every beam
+ * is dim, and at a high depth beams split into many dim pieces. st is the stats of a run of
+ * desc. */
 void cli_warn_cutoff(const trace_desc *desc, const trace_stats *st);
 /* The tracer's stats as JSON members of the object being written: fluxes, energy error,
  * beams, batches, wavelengths (nm), requested and traced samples, options, cut-off counts,

@@ -428,8 +428,7 @@ void cli_warn_cutoff(const trace_desc *desc, const trace_stats *st)
                   st->max_beams, (double)st->max_bytes * 1e-6, percent * st->budget_flux);
     if (percent * st->dim_flux > CLI_WARN_DIM_PERCENT)
         diag_warn("the flux cut-off (%g of each sample's incident flux) cut off %.3g %% of the "
-                  "incident flux, in %ld beams (a lower --min-flux traces them: on casters of "
-                  "many small faces every beam is dim)",
+                  "incident flux, in %ld beams too dim for it (a lower --min-flux traces them)",
                   min_flux, percent * st->dim_flux, st->cut_by_flux);
 }
 
