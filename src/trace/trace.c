@@ -157,7 +157,25 @@ static int compare_edges(const void *a, const void *b)
     return (x->slot > y->slot) - (x->slot < y->slot);
 }
 
-/* neighbour[slot] for every face edge: sorted by vertex pair, an edge meets its twin. */
+/* Sorts the edges of one lower vertex by (hi, slot): they arrive in slot order, and a vertex
+ * has a few, so insertion sort; qsort for a vertex of very many (a cone's apex). */
+static void sort_bucket(trace_edge *e, int n)
+{
+    if (n > 32) {
+        qsort(e, (size_t)n, sizeof *e, compare_edges);
+        return;
+    }
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && compare_edges(&e[j - 1], &e[j]) > 0; j--) {
+            trace_edge t = e[j];
+            e[j] = e[j - 1];
+            e[j - 1] = t;
+        }
+}
+
+/* neighbour[slot] for every face edge: sorted by vertex pair, an edge meets its twin. The
+ * sort is a counting sort by the lower vertex, then each vertex's few edges by the other:
+ * a qsort of all of them took a fifth of a warm trace of a caster of 10⁶ triangles. */
 static bool build_neighbours(trace_tracer *tr)
 {
     const scene_polyhedron *p = tr->poly;
@@ -174,21 +192,39 @@ static bool build_neighbours(trace_tracer *tr)
         !trace_grow((void **)&s->edge_offset, &s->edge_offset_capacity, slots,
                     sizeof *s->edge_offset) ||
         !trace_grow((void **)&s->edges, &s->edge_capacity, edges, sizeof *s->edges) ||
+        !trace_grow((void **)&s->edge_start, &s->edge_start_capacity, p->vertex_count + 1L,
+                    sizeof *s->edge_start) ||
         !trace_grow((void **)&s->stamp, &s->stamp_capacity, p->face_count, sizeof *s->stamp) ||
         !trace_grow((void **)&s->queue, &cap_q, s->stamp_capacity, sizeof *s->queue))
         return trace_out_of_memory(tr);
-    int n = 0;
+    int32_t *start = s->edge_start;
+    for (int v = 0; v <= p->vertex_count; v++)
+        start[v] = 0;
+    for (int f = 0; f < p->face_count; f++)
+        for (int j = 0, k = p->face_vertex_count[f]; j < k; j++) {
+            int a = p->face_vertices[p->face_first[f] + j];
+            int b = p->face_vertices[p->face_first[f] + (j + 1) % k];
+            start[(a < b ? a : b) + 1]++;
+        }
+    for (int v = 0; v < p->vertex_count; v++)
+        start[v + 1] += start[v];
     for (int f = 0; f < p->face_count; f++)
         for (int j = 0, k = p->face_vertex_count[f]; j < k; j++) {
             int slot = p->face_first[f] + j;
             int a = p->face_vertices[slot], b = p->face_vertices[p->face_first[f] + (j + 1) % k];
-            s->edges[n++] = (trace_edge){a < b ? a : b, a < b ? b : a, slot, f};
+            int lo = a < b ? a : b;
+            s->edges[start[lo]++] = (trace_edge){lo, a < b ? b : a, slot, f};
             s->neighbour[slot] = -1;
             s->edge_out[slot] = vec3_normalize(
                 vec3_cross(vec3_sub(s->local[b], s->local[a]), p->face_planes[f].normal));
             s->edge_offset[slot] = vec3_dot(s->edge_out[slot], s->local[a]);
         }
-    qsort(s->edges, (size_t)n, sizeof *s->edges, compare_edges);
+    /* start[v] is now where vertex v's edges end, which is where v + 1's begin */
+    int n = 0;
+    for (int v = 0; v < p->vertex_count; v++) {
+        sort_bucket(s->edges + n, start[v] - n);
+        n = start[v];
+    }
     for (int i = 0; i + 1 < n; i++) {
         const trace_edge *x = &s->edges[i], *y = &s->edges[i + 1];
         if (x->lo == y->lo && x->hi == y->hi) {

@@ -165,6 +165,8 @@ typedef struct trace_scratch {
     int edge_offset_capacity;
     trace_edge *edges; /* for building neighbour */
     int edge_capacity;
+    int32_t *edge_start; /* per vertex + 1: where its edges begin in edges (by lower vertex) */
+    int edge_start_capacity;
     int32_t *stamp, *queue; /* per face: flood-fill marks and queue */
     int32_t stamp_now;
     int stamp_capacity;

@@ -39,6 +39,7 @@ static void scratch_free(trace_scratch *s)
     free(s->edge_out);
     free(s->edge_offset);
     free(s->edges);
+    free(s->edge_start);
     free(s->stamp);
     free(s->vstamp);
     free(s->queue);
