@@ -232,21 +232,81 @@ static bool build_neighbours(trace_tracer *tr)
             s->neighbour[y->slot] = x->face;
         }
     }
+    return true;
+}
+
+/* Unmarks every face and vertex of the caster (the marks count up from stamp_now). */
+static void reset_stamps(trace_scratch *s, const scene_polyhedron *p)
+{
     for (int f = 0; f < p->face_count; f++)
         s->stamp[f] = 0;
     for (int v = 0; v < p->vertex_count; v++)
         s->vstamp[v] = 0;
     s->stamp_now = 0;
-    return true;
 }
 
-/* Moves the caster's geometry next to the origin (precision far from it) and sizes scratch. */
+/* Extends h by n bytes: FNV-1a over 64-bit words, each step folding the high half into the
+ * low (every step is a bijection of h, so a change in any one word changes the result). */
+static uint64_t hash_bytes(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *b = data;
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        uint64_t w;
+        memcpy(&w, b + i, sizeof w);
+        h = (h ^ w) * 1099511628211ull;
+        h ^= h >> 32;
+    }
+    for (; i < n; i++)
+        h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+/* A hash of everything the caster's set-up reads: its vertices, faces and face planes. */
+static uint64_t caster_key(const scene_polyhedron *p)
+{
+    long slots = 0;
+    for (int f = 0; f < p->face_count; f++) {
+        long end = (long)p->face_first[f] + p->face_vertex_count[f];
+        slots = slots > end ? slots : end;
+    }
+    int counts[2] = {p->vertex_count, p->face_count};
+    uint64_t h = hash_bytes(14695981039346656037ull, counts, sizeof counts);
+    h = hash_bytes(h, p->vertices, sizeof *p->vertices * (size_t)p->vertex_count);
+    h = hash_bytes(h, p->face_first, sizeof *p->face_first * (size_t)p->face_count);
+    h = hash_bytes(h, p->face_vertex_count, sizeof *p->face_vertex_count * (size_t)p->face_count);
+    h = hash_bytes(h, p->face_vertices, sizeof *p->face_vertices * (size_t)slots);
+    return hash_bytes(h, p->face_planes, sizeof *p->face_planes * (size_t)p->face_count);
+}
+
+/* Moves the caster's geometry next to the origin (precision far from it), sizes scratch and
+ * finds the faces' neighbours and the walks' starts: unless the scratch holds them for this
+ * geometry already, as for the same caster traced again (the viewer's moving light, a
+ * benchmark's runs), where on a caster of 10⁶ triangles this took 30 ms of each run's 105. */
 static bool setup_caster(trace_tracer *tr, int c)
 {
     const scene_polyhedron *p = &tr->desc->scene->casters[c].poly;
     trace_scratch *s = tr->s;
     tr->poly = p;
     tr->caster = c;
+    if (!s->seed_keys) {
+        s->seed_keys = calloc(TRACE_SEED_SLOTS, sizeof *s->seed_keys);
+        s->seed_faces = calloc(TRACE_SEED_SLOTS, sizeof *s->seed_faces);
+        if (!s->seed_keys || !s->seed_faces)
+            return trace_out_of_memory(tr);
+    }
+    /* FNV-1a's offset basis, made this run's own by a multiple of an odd constant */
+    s->seed_root = 14695981039346656037ull ^ (++s->seed_runs * 0x9e3779b97f4a7c15ull);
+    uint64_t key = caster_key(p);
+    if (s->setup_valid && s->setup_key == key) {
+        tr->origin = s->setup_origin;
+        tr->scale = s->setup_scale;
+        tr->max_face_vertices = s->setup_max_face_vertices;
+        if (s->stamp_now > INT32_MAX / 2)
+            reset_stamps(s, p);
+        return true;
+    }
+    s->setup_valid = false;
     vec3 lo = p->vertices[0], hi = p->vertices[0];
     for (int i = 1; i < p->vertex_count; i++)
         lo = vec3_min(lo, p->vertices[i]), hi = vec3_max(hi, p->vertices[i]);
@@ -275,15 +335,15 @@ static bool setup_caster(trace_tracer *tr, int c)
     if (!trace_grow((void **)&s->face_xy, &s->face_xy_capacity, 2L * (tr->max_face_vertices + 1),
                     sizeof *s->face_xy))
         return trace_out_of_memory(tr);
-    if (!s->seed_keys) {
-        s->seed_keys = calloc(TRACE_SEED_SLOTS, sizeof *s->seed_keys);
-        s->seed_faces = calloc(TRACE_SEED_SLOTS, sizeof *s->seed_faces);
-        if (!s->seed_keys || !s->seed_faces)
-            return trace_out_of_memory(tr);
-    }
-    /* FNV-1a's offset basis, made this run's own by a multiple of an odd constant */
-    s->seed_root = 14695981039346656037ull ^ (++s->seed_runs * 0x9e3779b97f4a7c15ull);
-    return build_neighbours(tr) && trace_build_radial(tr);
+    if (!build_neighbours(tr) || !trace_build_radial(tr))
+        return false;
+    reset_stamps(s, p);
+    s->setup_key = key;
+    s->setup_origin = tr->origin;
+    s->setup_scale = tr->scale;
+    s->setup_max_face_vertices = tr->max_face_vertices;
+    s->setup_valid = true;
+    return true;
 }
 
 /* Flux intercepted by face f of caster c per unit of a sample's luminous share (0 when the face

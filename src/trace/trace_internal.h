@@ -180,6 +180,13 @@ typedef struct trace_scratch {
     int radial_capacity, radial_side;
     vec3 radial_centre;
     double radial_radius;
+    /* The caster the set-up above is for (trace.c, setup_caster): a hash of its geometry, and
+     * what the tracer takes from it; valid once a set-up has finished. */
+    uint64_t setup_key;
+    vec3 setup_origin;
+    double setup_scale;
+    int setup_max_face_vertices;
+    bool setup_valid;
     /* The seed face of the last beam traced along each path, direct mapped by a hash of the
      * path (TRACE_SEED_SLOTS, 0 = empty): the beams of the other wavelength samples take the
      * same paths, and their floods start at that face. Every caster's run starts the hashes

@@ -304,6 +304,42 @@ static void repeatable(void)
     fixture_free_poly(&p);
 }
 
+/* A result traced again keeps its caster's set-up (neighbours, walk starts) only for the same
+ * geometry: after another gem, and after this gem's vertices moved in place, it traces what a
+ * fresh result traces. */
+static void setup_reused(void)
+{
+    scene_polyhedron p, q;
+    fixture f, g;
+    optics_ior_model m;
+    random_gem(&p, &f, &m);
+    random_hull(&q, 16, 1.0, vec3_make(0, 0, 0));
+    fixture_init(&g, &q, 2.42, vec3_make(0.3, -1, 0.1), vec3_make(0, 1, 0), -2.0);
+    fixture_samples(&g, 3, NULL);
+    trace_desc a = {.scene = &f.scene, .samples = &f.samples, .ior = &m};
+    trace_desc b = {.scene = &g.scene, .samples = &g.samples, .ior = &m};
+    trace_result reused = {0}, fresh = {0};
+    cx_diag d = {0};
+    CHECK(trace_run(&a, &reused, &d) == CX_OK && trace_run(&b, &reused, &d) == CX_OK);
+    CHECK(trace_run(&b, &fresh, &d) == CX_OK && same_result(&reused, &fresh));
+    /* the same faces, moved: scaled by 1.25 about the origin, planes and all (the scene's
+     * caster shares q's arrays) */
+    for (int v = 0; v < q.vertex_count; v++)
+        q.vertices[v] = vec3_scale(q.vertices[v], 1.25);
+    for (int k = 0; k < q.face_count; k++)
+        q.face_planes[k].d *= 1.25;
+    trace_result moved = {0};
+    CHECK(trace_run(&b, &reused, &d) == CX_OK && trace_run(&b, &moved, &d) == CX_OK);
+    CHECK(same_result(&reused, &moved) && !same_result(&moved, &fresh));
+    trace_result_free(&reused);
+    trace_result_free(&fresh);
+    trace_result_free(&moved);
+    fixture_free(&f);
+    fixture_free(&g);
+    fixture_free_poly(&p);
+    fixture_free_poly(&q);
+}
+
 static bool close_flux(double a, double b, double scale)
 {
     return fabs(a - b) <= 1e-14 * scale;
@@ -535,6 +571,7 @@ int main(int argc, char **argv)
 {
     shapes();
     repeatable();
+    setup_reused();
     threads_match();
     byte_budget();
     refusals();
