@@ -157,6 +157,20 @@ static int compare_edges(const void *a, const void *b)
     return (x->slot > y->slot) - (x->slot < y->slot);
 }
 
+/* The number of face-vertex slots (face_vertices entries) the faces use, and in *edges the
+ * number of face edges. */
+static long face_slots(const scene_polyhedron *p, long *edges)
+{
+    long slots = 0;
+    *edges = 0;
+    for (int f = 0; f < p->face_count; f++) {
+        long end = (long)p->face_first[f] + p->face_vertex_count[f];
+        slots = slots > end ? slots : end;
+        *edges += p->face_vertex_count[f];
+    }
+    return slots;
+}
+
 /* Sorts the edges of one lower vertex by (hi, slot): they arrive in slot order, and a vertex
  * has a few, so insertion sort; qsort for a vertex of very many (a cone's apex). */
 static void sort_bucket(trace_edge *e, int n)
@@ -180,12 +194,7 @@ static bool build_neighbours(trace_tracer *tr)
 {
     const scene_polyhedron *p = tr->poly;
     trace_scratch *s = tr->s;
-    long slots = 0, edges = 0;
-    for (int f = 0; f < p->face_count; f++) {
-        long end = (long)p->face_first[f] + p->face_vertex_count[f];
-        slots = slots > end ? slots : end;
-        edges += p->face_vertex_count[f];
-    }
+    long edges, slots = face_slots(p, &edges);
     int cap_q = s->stamp_capacity; /* stamp and queue grow together */
     if (!trace_grow((void **)&s->neighbour, &s->neighbour_capacity, slots, sizeof *s->neighbour) ||
         !trace_grow((void **)&s->edge_out, &s->edge_out_capacity, slots, sizeof *s->edge_out) ||
@@ -265,11 +274,7 @@ static uint64_t hash_bytes(uint64_t h, const void *data, size_t n)
 /* A hash of everything the caster's set-up reads: its vertices, faces and face planes. */
 static uint64_t caster_key(const scene_polyhedron *p)
 {
-    long slots = 0;
-    for (int f = 0; f < p->face_count; f++) {
-        long end = (long)p->face_first[f] + p->face_vertex_count[f];
-        slots = slots > end ? slots : end;
-    }
+    long edges, slots = face_slots(p, &edges);
     int counts[2] = {p->vertex_count, p->face_count};
     uint64_t h = hash_bytes(14695981039346656037ull, counts, sizeof counts);
     h = hash_bytes(h, p->vertices, sizeof *p->vertices * (size_t)p->vertex_count);
