@@ -704,7 +704,9 @@ static vec3 radial_direction(long cell, int m)
     int side = (int)(cell / ((long)m * m)), i = (int)(cell / m % m), j = (int)(cell % m);
     double a = (i + 0.5) * 2.0 / m - 1.0, b = (j + 0.5) * 2.0 / m - 1.0;
     double one = side % 2 ? -1.0 : 1.0;
-    vec3 u = side < 2 ? vec3_make(one, a, b) : side < 4 ? vec3_make(b, one, a) : vec3_make(a, b, one);
+    vec3 u = side < 2   ? vec3_make(one, a, b)
+             : side < 4 ? vec3_make(b, one, a)
+                        : vec3_make(a, b, one);
     return vec3_normalize(u);
 }
 

@@ -494,7 +494,8 @@ static double cutoff_loss(const scene *s, int n, double *loss)
     CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = n}, &d) == CX_OK);
     double exit[2][64] = {{0}}, all[2] = {0};
     for (int fine = 0; fine < 2; fine++) {
-        trace_desc desc = {.scene = s, .samples = &sm, .min_flux = fine ? 1e-3 * TRACE_DEFAULT_MIN_FLUX : 0.0};
+        trace_desc desc = {
+            .scene = s, .samples = &sm, .min_flux = fine ? 1e-3 * TRACE_DEFAULT_MIN_FLUX : 0.0};
         trace_result r = {0};
         CHECK(trace_run(&desc, &r, &d) == CX_OK && r.stats.cut_by_budget == 0);
         for (int i = 0; i < r.beam_count; i++)
