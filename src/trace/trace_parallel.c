@@ -6,7 +6,8 @@
  * two beams share, so the beams, paths and batches are the same on any number of threads,
  * whichever worker traced what. Taking faces as they come keeps every worker busy to the end,
  * also when other work (a CPU device's rendering, a display server) takes a core for part of
- * the run. */
+ * the run. On casters of many faces the workers take runs of faces: one atomic step per face,
+ * on a counter the cores pass back and forth, would cost more than the faces' few beams. */
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -15,9 +16,13 @@
 
 #include "trace/trace_internal.h"
 
+/* A worker takes runs of faces such that there are at least this many runs per worker. */
+#define TRACE_RUNS_PER_WORKER 64
+
 /* The faces of all casters, numbered in caster order, which the workers take. */
 typedef struct face_queue {
     long faces;
+    long run;                /* faces taken at a time */
     long *caster_face_first; /* [caster_count + 1]: number of caster c's first face */
     atomic_long next;        /* the next face to take */
 } face_queue;
@@ -40,18 +45,20 @@ static void *work(void *arg)
     face_queue *q = w->queue;
     int c = -1, samples = w->tr.desc->samples->count;
     for (;;) {
-        long u = atomic_fetch_add(&q->next, 1);
-        if (u >= q->faces || w->tr.status != CX_OK)
-            break;
-        while (u >= q->caster_face_first[c + 1])
-            c++;
-        if (c != w->tr.caster && !trace_begin_caster(&w->tr, c))
-            break;
-        int f = (int)(u - q->caster_face_first[c]);
-        for (int k = 0; k < samples && w->tr.status == CX_OK; k++)
-            trace_pair(&w->tr, k, f, w->light, w->e);
+        long first = atomic_fetch_add(&q->next, q->run);
+        long end = first + q->run < q->faces ? first + q->run : q->faces;
+        for (long u = first; u < end && w->tr.status == CX_OK; u++) {
+            while (u >= q->caster_face_first[c + 1])
+                c++;
+            if (c != w->tr.caster && !trace_begin_caster(&w->tr, c))
+                return NULL;
+            int f = (int)(u - q->caster_face_first[c]);
+            for (int k = 0; k < samples && w->tr.status == CX_OK; k++)
+                trace_pair(&w->tr, k, f, w->light, w->e);
+        }
+        if (end >= q->faces || w->tr.status != CX_OK)
+            return NULL;
     }
-    return NULL;
 }
 
 /* A worker's tracer: tr's settings with a share of its budget, its own result. Together the
@@ -201,7 +208,7 @@ static void run(worker *w, int threads)
 }
 
 /* Numbers the faces: caster c's face f is caster_face_first[c] + f. */
-static bool make_queue(const trace_desc *desc, face_queue *q)
+static bool make_queue(const trace_desc *desc, int threads, face_queue *q)
 {
     const scene *sc = desc->scene;
     *q = (face_queue){0};
@@ -213,6 +220,8 @@ static bool make_queue(const trace_desc *desc, face_queue *q)
         q->faces += sc->casters[c].poly.face_count;
     }
     q->caster_face_first[sc->caster_count] = q->faces;
+    q->run = q->faces / ((long)threads * TRACE_RUNS_PER_WORKER);
+    q->run = q->run > 1 ? q->run : 1;
     atomic_init(&q->next, 0);
     return true;
 }
@@ -221,7 +230,7 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
 {
     worker w[TRACE_MAX_THREADS];
     face_queue q;
-    if (!make_queue(tr->desc, &q) || !reserve_workers(tr->s, threads)) {
+    if (!make_queue(tr->desc, threads, &q) || !reserve_workers(tr->s, threads)) {
         free(q.caster_face_first);
         return trace_out_of_memory(tr);
     }

@@ -285,6 +285,15 @@ static void million_triangles(void)
     printf("traced whole: %.2f s, %d beams, %ld refloods, uncovered %.2g, energy error %.2g\n",
            trace_s, r.beam_count, r.stats.flood_fallbacks,
            r.stats.uncovered_flux / r.stats.incident_flux, r.stats.energy_error);
+    /* on 3 threads, which take runs of faces here: the same beams, the totals to rounding */
+    trace_result on3 = {0};
+    desc.threads = 3;
+    CHECK(trace_run(&desc, &on3, &td) == CX_OK);
+    CHECK(on3.beam_count == r.beam_count && on3.batch_count == r.batch_count &&
+          on3.vertex_count == r.vertex_count && on3.event_count == r.event_count);
+    CHECK(fabs(on3.stats.exit_flux - r.stats.exit_flux) <= 1e-12 * r.stats.incident_flux &&
+          fabs(on3.stats.plane_flux - r.stats.plane_flux) <= 1e-12 * r.stats.incident_flux);
+    trace_result_free(&on3);
     trace_result_free(&r);
     fixture_free(&f);
     scene_polyhedron_free(&p);
