@@ -68,6 +68,7 @@ typedef struct cli_trace_opts {
     long depth;            /* 0 → TRACE_DEFAULT_DEPTH */
     bool has_min_flux;
     double min_flux;       /* 0 = no cut-off */
+    bool min_flux_auto;    /* --min-flux auto: trace_desc.min_flux_auto from the default */
     bool polarization_off;
     long max_beams;        /* 0 → TRACE_DEFAULT_MAX_BEAMS */
     bool wavelengths_auto; /* --wavelengths auto: report_choose_wavelengths picks N */
@@ -91,9 +92,8 @@ cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optic
 /* Warns on stderr when the beam budget cut the trace short, with the share of the incident
  * flux it cut: the result is then not what the depth and cut-off asked for; and when the flux
  * cut-off cut more than CLI_WARN_DIM_PERCENT of it: on casters of many small faces every beam
- * is dim, and at a high depth beams split into many dim pieces. st is the stats of a run of
- * desc. */
-void cli_warn_cutoff(const trace_desc *desc, const trace_stats *st);
+ * is dim, and at a high depth beams split into many dim pieces. */
+void cli_warn_cutoff(const trace_stats *st);
 /* The tracer's stats as JSON members of the object being written: fluxes, energy error,
  * beams, batches, wavelengths (nm), requested and traced samples, options, cut-off counts,
  * the non-convex blends of r's batches on `plane` (trace_nonconvex_blends), trace_ms. Every

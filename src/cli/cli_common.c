@@ -313,8 +313,9 @@ static cx_status parse_trace_value(cli_trace_opts *o, const char *a, const char 
     if (strcmp(a, "--depth") == 0)
         return cli_parse_int(v, 1, TRACE_MAX_DEPTH, a, &o->depth, d);
     if (strcmp(a, "--min-flux") == 0) {
-        o->has_min_flux = true;
-        return cli_parse_double(v, 0.0, 1.0, a, &o->min_flux, d);
+        o->min_flux_auto = strcmp(v, "auto") == 0;
+        o->has_min_flux = !o->min_flux_auto;
+        return o->min_flux_auto ? CX_OK : cli_parse_double(v, 0.0, 1.0, a, &o->min_flux, d);
     }
     if (strcmp(a, "--max-beams") == 0)
         return cli_parse_int(v, 1, 50000000, a, &o->max_beams, d);
@@ -351,13 +352,16 @@ const char *cli_trace_options_help(void)
                  "  --depth D            interactions inside per path, 1..%d (default %d)\n"
                  "  --min-flux F         cut beams under F x the incident flux of their\n"
                  "                       wavelength sample, 0..1 (default %g; 0 = no cut-off)\n"
+                 "  --min-flux auto      from the default, ten times lower and traced again\n"
+                 "                       until the cut-off takes at most %g %% of the incident\n"
+                 "                       flux (or the budget binds)\n"
                  "  --polarization on|off  track Stokes vectors (on, default) or use unpolarised\n"
                  "                       Fresnel averages\n"
                  "  --max-beams N        budget: at most N exit beams (default %ld), in\n"
                  "                       N x %ld bytes of results, which long paths fill\n"
                  "                       first; what it cuts is counted and warned of\n",
                  REPORT_AUTO_DEFAULT_TOLERANCE, TRACE_MAX_DEPTH, TRACE_DEFAULT_DEPTH,
-                 TRACE_DEFAULT_MIN_FLUX,
+                 TRACE_DEFAULT_MIN_FLUX, 100.0 * TRACE_AUTO_DIM_SHARE,
                  (long)TRACE_DEFAULT_MAX_BEAMS, TRACE_BYTES_PER_BEAM);
     return help;
 }
@@ -412,15 +416,15 @@ cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optic
         .ior = iors,
         .depth = (int)o->depth,
         .min_flux = !o->has_min_flux ? 0.0 : o->min_flux > 0.0 ? o->min_flux : -1.0,
+        .min_flux_auto = o->min_flux_auto,
         .polarization_off = o->polarization_off,
         .max_beams = o->max_beams,
     };
     return CX_OK;
 }
 
-void cli_warn_cutoff(const trace_desc *desc, const trace_stats *st)
+void cli_warn_cutoff(const trace_stats *st)
 {
-    double min_flux = desc->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : desc->min_flux;
     double percent = st->incident_flux > 0.0 ? 100.0 / st->incident_flux : 0.0;
     if (st->cut_by_budget > 0)
         diag_warn("the beam budget (%ld beams, %.4g MB of results) ran out: %.3g %% of the "
@@ -428,8 +432,9 @@ void cli_warn_cutoff(const trace_desc *desc, const trace_stats *st)
                   st->max_beams, (double)st->max_bytes * 1e-6, percent * st->budget_flux);
     if (percent * st->dim_flux > CLI_WARN_DIM_PERCENT)
         diag_warn("the flux cut-off (%g of each sample's incident flux) cut off %.3g %% of the "
-                  "incident flux, in %ld beams too dim for it (a lower --min-flux traces them)",
-                  min_flux, percent * st->dim_flux, st->cut_by_flux);
+                  "incident flux, in %ld beams too dim for it (a lower --min-flux, or --min-flux "
+                  "auto, traces them)",
+                  st->min_flux, percent * st->dim_flux, st->cut_by_flux);
 }
 
 void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_samples *samples,
@@ -450,7 +455,9 @@ void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_
     json_kv_int(w, "requested_samples", requested);
     json_kv_int(w, "traced_samples", st->traced_samples);
     json_kv_int(w, "depth", o->depth > 0 ? o->depth : TRACE_DEFAULT_DEPTH);
-    json_kv_number(w, "min_flux", o->has_min_flux ? o->min_flux : TRACE_DEFAULT_MIN_FLUX);
+    json_kv_number(w, "min_flux", st->min_flux);
+    json_kv_bool(w, "min_flux_auto", o->min_flux_auto);
+    json_kv_int(w, "min_flux_passes", st->min_flux_passes);
     json_kv_string(w, "polarization", o->polarization_off ? "off" : "on");
     json_kv_int(w, "cut_by_depth", st->cut_by_depth);
     json_kv_int(w, "cut_by_flux", st->cut_by_flux);

@@ -191,7 +191,7 @@ static cx_status trace_scene(const render_opts *o, render_run *r, cx_diag *d)
     cx_status s = trace_run(&desc, &r->trace, d);
     r->trace_ms = now_ms() - t0;
     if (s == CX_OK)
-        cli_warn_cutoff(&desc, &r->trace.stats);
+        cli_warn_cutoff(&r->trace.stats);
     return s;
 }
 

@@ -80,9 +80,11 @@ static void print_summary(const trace_opts *o, const scene *s, const optics_samp
     for (int k = 0; k < sm->count && k < 8; k++)
         printf(" %.1f", sm->lambda_nm[k]);
     printf("%s nm\n", sm->count > 8 ? " ..." : "");
-    printf("beams: %ld in %ld batches (depth %ld, polarization %s)\n", st->beams, st->batches,
-           o->trace.depth > 0 ? o->trace.depth : TRACE_DEFAULT_DEPTH,
-           o->trace.polarization_off ? "off" : "on");
+    printf("beams: %ld in %ld batches (depth %ld, min-flux %g", st->beams, st->batches,
+           o->trace.depth > 0 ? o->trace.depth : TRACE_DEFAULT_DEPTH, st->min_flux);
+    if (o->trace.min_flux_auto)
+        printf(" found in %d passes", st->min_flux_passes);
+    printf(", polarization %s)\n", o->trace.polarization_off ? "off" : "on");
     printf("flux: incident %.9g = exit %.9g (plane %.9g) + absorbed %.9g + cut off %.9g\n",
            st->incident_flux, st->exit_flux, st->plane_flux, st->absorbed_flux, st->cutoff_flux);
     printf("energy error: %.3g (relative)\n", st->energy_error);
@@ -142,7 +144,7 @@ static cx_status run_trace(const trace_opts *o, const scene *s, cx_diag *d)
     int requested = t->lambda_count ? t->lambda_count : t->wavelengths ? (int)t->wavelengths : 3;
     if (cli_caster_iors(&o->scene, s, &iors, d) == CX_OK &&
         cli_trace_prepare(t, s, iors, &sm, &desc, d) == CX_OK && trace_run(&desc, &r, d) == CX_OK) {
-        cli_warn_cutoff(&desc, &r.stats);
+        cli_warn_cutoff(&r.stats);
         if (o->json)
             write_json(o, s, &sm, &r);
         else

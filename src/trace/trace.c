@@ -426,8 +426,10 @@ static long default_max_beams(void)
                                                   : (long)fit;
 }
 
+/* The tracer of a run, cutting beams under min_flux of their sample's incident flux (≤ 0:
+ * no cut-off). */
 static void init_tracer(trace_tracer *tr, const trace_desc *desc, trace_result *r, vec3 light,
-                        double e)
+                        double e, double min_flux)
 {
     *tr = (trace_tracer){.desc = desc,
                          .r = r,
@@ -439,7 +441,6 @@ static void init_tracer(trace_tracer *tr, const trace_desc *desc, trace_result *
     tr->max_bytes = tr->max_beams * TRACE_BYTES_PER_BEAM;
     tr->polarized = !desc->polarization_off;
     tr->plane = desc->scene->plane;
-    double min_flux = desc->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : desc->min_flux;
     if (min_flux > 0.0) {
         /* Sample k's incident flux is its luminous share times this sum (face_flux). */
         trace_sum unit = {0};
@@ -483,21 +484,18 @@ cx_status trace_check(const trace_desc *desc, cx_diag *d)
     return check_desc(desc, d);
 }
 
-cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
+/* One pass of a run at the cut-off min_flux: the exit beams in r, not yet batched, and the
+ * stats. */
+static cx_status trace_pass(const trace_desc *desc, trace_result *r, double min_flux,
+                            cx_diag *d)
 {
-    struct timespec t0;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
-    if (check_desc(desc, d) != CX_OK)
-        return d->status;
-    if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
-        return diag_fail(d, CX_RUNTIME, "trace: out of memory");
     trace_reset_result(r);
     scene_light fallback;
     const scene_light *l = traced_light(desc->scene, &fallback);
     vec3 light = vec3_normalize(l->direction);
     double e = l->intensity * rgb_luminance(l->color);
     trace_tracer tr;
-    init_tracer(&tr, desc, r, light, e);
+    init_tracer(&tr, desc, r, light, e, min_flux);
     if (!trace_grow((void **)&r->scratch->path, &r->scratch->path_capacity, tr.depth + 2L,
                     sizeof *r->scratch->path))
         return diag_fail(d, CX_RUNTIME, "trace: out of memory");
@@ -507,7 +505,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     if (!trace_parallel(&tr, desc->threads > 1 ? desc->threads : 1, light, e)) {
         if (tr.status == CX_OK) { /* the budget was spent on threads: redo in order */
             trace_reset_result(r);
-            init_tracer(&tr, desc, r, light, e);
+            init_tracer(&tr, desc, r, light, e, min_flux);
         }
         for (int c = 0; c < desc->scene->caster_count && tr.status == CX_OK; c++)
             trace_caster(&tr, c, light, e);
@@ -515,6 +513,46 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     if (tr.status != CX_OK)
         return diag_fail(d, tr.status, "trace: out of memory after %d beams", r->beam_count);
     finish_stats(&tr);
+    return CX_OK;
+}
+
+/* With min_flux_auto, whether the pass just traced at min_flux ends the run. */
+static bool auto_done(const trace_stats *st, double min_flux)
+{
+    return st->cut_by_budget > 0 || st->dim_flux <= TRACE_AUTO_DIM_SHARE * st->incident_flux ||
+           min_flux * 0.1 < TRACE_AUTO_MIN_FLUX;
+}
+
+cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
+{
+    struct timespec t0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    if (check_desc(desc, d) != CX_OK)
+        return d->status;
+    if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
+        return diag_fail(d, CX_RUNTIME, "trace: out of memory");
+    /* With min_flux_auto, pass k cuts at start / 10^k (one rounding, so 3e-6 gives 3e-7). */
+    double start = desc->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : desc->min_flux;
+    double min_flux = start, lower = 1.0;
+    int passes = 0;
+    for (;;) {
+        if (trace_pass(desc, r, min_flux, d) != CX_OK)
+            return d->status;
+        passes++;
+        if (!desc->min_flux_auto || !(min_flux > 0.0) || auto_done(&r->stats, min_flux))
+            break;
+        lower *= 10.0;
+        min_flux = start / lower;
+    }
+    /* A lowered cut-off that spent the budget: the one before it, which did not, is kept. */
+    if (passes > 1 && r->stats.cut_by_budget > 0) {
+        min_flux = start / (lower / 10.0);
+        if (trace_pass(desc, r, min_flux, d) != CX_OK)
+            return d->status;
+        passes++;
+    }
+    r->stats.min_flux = min_flux > 0.0 ? min_flux : 0.0;
+    r->stats.min_flux_passes = passes;
     if (trace_build_batches(r, r->scratch->labels, d) != CX_OK)
         return d->status;
     r->stats.batches = r->batch_count;

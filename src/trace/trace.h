@@ -32,6 +32,10 @@
 #define TRACE_DEFAULT_DEPTH 8
 /* Of each sample's own incident flux: what 1e-6 of the whole cuts from the mean sample at N = 3. */
 #define TRACE_DEFAULT_MIN_FLUX 3e-6
+/* min_flux_auto: the most of the incident flux the flux cut-off may take, and the lowest
+ * cut-off it tries. */
+#define TRACE_AUTO_DIM_SHARE 1e-3
+#define TRACE_AUTO_MIN_FLUX 1e-12
 #define TRACE_DEFAULT_MAX_BEAMS 1000000L /* with TRACE_BYTES_PER_BEAM: 1 GB of results at most */
 /* The memory a budget of one beam allows the kept results (trace_desc.max_beams): beams with
  * long paths or many-sided polygons take more of it than others. */
@@ -48,6 +52,12 @@ typedef struct trace_desc {
                                       incident flux of the beam's own wavelength sample, so
                                       each sample is cut alike whatever N is; applies to
                                       every beam, inside or exiting */
+    bool min_flux_auto;            /* true: min_flux (or the default) is where the cut-off
+                                      starts; the run is traced again with it ten times lower
+                                      until it takes at most TRACE_AUTO_DIM_SHARE of the
+                                      incident flux (dim_flux), down to TRACE_AUTO_MIN_FLUX;
+                                      a pass that spends the budget ends it, and the one
+                                      before it is the result */
     bool polarization_off;         /* true: unpolarised averages at every interface */
     long max_beams;                /* 0 → default: the most exit beams kept, and the most
                                       memory they may take, TRACE_BYTES_PER_BEAM per beam
@@ -126,6 +136,8 @@ typedef struct trace_stats {
      * to it, to rounding): the beams cut by depth, by the flux cut-off (min_flux), and the
      * pieces too thin to trace */
     double depth_flux, dim_flux, sliver_flux;
+    double min_flux;     /* the cut-off the result was traced with (0: none) */
+    int min_flux_passes; /* the passes that took (more than 1 with min_flux_auto) */
     long max_beams;        /* the budget the run had (the default is derived from memory) */
     long max_bytes;        /* the memory that budget allows (max_beams × TRACE_BYTES_PER_BEAM) */
 } trace_stats;

@@ -54,6 +54,14 @@ if d:
     check(abs(parts - d["cutoff_flux"]) <= 1e-12 * d["incident_flux"],
           "the cut-off's parts by cause sum to cutoff_flux")
 
+# --min-flux auto: lowered tenfold until the cut-off takes at most 0.1 % of the incident flux
+d = trace_json(brilliant, "--min-flux", "auto")
+if d:
+    balanced(d, "brilliant, --min-flux auto")
+    check(d["min_flux_auto"] and d["min_flux_passes"] == 2 and abs(d["min_flux"] - 3e-7) < 1e-20,
+          f"--min-flux auto: {d['min_flux']} in {d['min_flux_passes']} passes")
+    check(d["dim_flux"] <= 1e-3 * d["incident_flux"], "--min-flux auto takes at most 0.1 %")
+
 # the flux cut-off is warned of where it cuts more than 1 % of the incident flux, not below
 for args, share_above in (([], False), (["--min-flux", "1e-3"], True)):
     p = run(brilliant, *args, "--json")
@@ -101,7 +109,7 @@ with tempfile.TemporaryDirectory() as tmp:
         check(all(b["lambda_nm"] in d["wavelengths"] for b in beams), "beam wavelengths are samples")
 
 # bad values: exit 2, one line on stderr
-for args in (["--depth", "0"], ["--depth", "x"], ["--wavelengths", "0"], ["--min-flux", "-1"],
+for args in (["--depth", "0"], ["--depth", "x"], ["--wavelengths", "0"], ["--min-flux", "-1"], ["--min-flux", "automatic"],
              ["--polarization", "maybe"], ["--lambdas", "500,abc"], ["--max-beams", "0"],
              ["--bogus"], ["--light-dir", "0,0,0"], [brilliant, brilliant],
              [os.path.join(models, "no-such-file.gltf")]):

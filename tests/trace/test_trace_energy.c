@@ -534,6 +534,40 @@ static void cutoff_per_sample(const char *dir)
     scene_free(&s);
 }
 
+/* min_flux_auto lowers the cut-off tenfold until it takes at most TRACE_AUTO_DIM_SHARE of the
+ * incident flux: on the brilliant the default's 0.36 % takes a second pass at 3e-7. Where the
+ * lower cut-off would spend the budget, the run keeps the one before. */
+static void cutoff_auto(const char *dir)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/brilliant.gltf", dir);
+    scene s;
+    cx_diag d = {0};
+    CHECK(scene_load(path, &(scene_load_desc){0}, &s, &d) == CX_OK);
+    optics_samples sm;
+    CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = 3}, &d) == CX_OK);
+    trace_desc desc = {.scene = &s, .samples = &sm};
+    trace_result plain = {0}, automatic = {0};
+    CHECK(trace_run(&desc, &plain, &d) == CX_OK);
+    const trace_stats *p = &plain.stats, *a = &automatic.stats;
+    CHECK(p->min_flux == TRACE_DEFAULT_MIN_FLUX && p->min_flux_passes == 1);
+    CHECK(p->dim_flux > TRACE_AUTO_DIM_SHARE * p->incident_flux);
+    desc.min_flux_auto = true;
+    CHECK(trace_run(&desc, &automatic, &d) == CX_OK);
+    CHECK(a->min_flux == TRACE_DEFAULT_MIN_FLUX / 10 && a->min_flux_passes == 2);
+    CHECK(a->dim_flux <= TRACE_AUTO_DIM_SHARE * a->incident_flux && a->energy_error <= 1e-12);
+    CHECK(automatic.beam_count > plain.beam_count);
+    /* a budget between the two passes' beams: the lower cut-off spends it and is undone */
+    desc.max_beams = (plain.beam_count + automatic.beam_count) / 2;
+    CHECK(trace_run(&desc, &automatic, &d) == CX_OK);
+    CHECK(a->min_flux == TRACE_DEFAULT_MIN_FLUX && a->min_flux_passes == 3 &&
+          a->cut_by_budget == 0 && automatic.beam_count == plain.beam_count);
+    trace_result_free(&plain);
+    trace_result_free(&automatic);
+    optics_samples_deinit(&sm);
+    scene_free(&s);
+}
+
 /* Deep paths take more than a beam's share of the budget's memory: the bytes bind before the
  * beam count, the kept results stay within them (past them by the last beam's at most: far
  * less than 16 kB here), the energy balance closes, and on threads the run is cut as on one. */
@@ -579,6 +613,7 @@ int main(int argc, char **argv)
     if (argc > 1) {
         models(argv[1]);
         cutoff_per_sample(argv[1]);
+        cutoff_auto(argv[1]);
     }
     return check_finish();
 }
