@@ -340,7 +340,7 @@ int cli_trace_option(cli_trace_opts *o, int argc, char **argv, int *i, cx_diag *
 
 const char *cli_trace_options_help(void)
 {
-    static char help[1024];
+    static char help[2048];
     if (!help[0])
         snprintf(help, sizeof help,
                  "  --wavelengths N      N wavelength samples spread over 380-780 nm (default 3);\n"
