@@ -127,11 +127,22 @@ bool cli_is_help(const char *arg);
  * cli_progress_end, so that what follows starts on a clean line. */
 typedef struct cli_progress {
     const char *what;
-    double t0, last;
+    double begin, t0, last; /* the work's start, its stage's, the last redraw's (s) */
     bool tty, shown;
 } cli_progress;
 void cli_progress_begin(cli_progress *p, const char *what);
 void cli_progress_update(cli_progress *p, double fraction); /* fraction of the work done */
+/* A new stage of the work under a new name: the time left is estimated from here on. */
+void cli_progress_restart(cli_progress *p, const char *what);
 void cli_progress_end(cli_progress *p);
+
+/* The progress of a trace (trace_desc.progress): a bar named "trace", renamed for each pass
+ * of --min-flux auto after the first. End it with cli_progress_end(&b->bar). */
+typedef struct cli_trace_bar {
+    cli_progress bar;
+    char label[64];
+    int pass;
+} cli_trace_bar;
+void cli_trace_bar_begin(cli_trace_bar *b, trace_desc *desc);
 
 #endif

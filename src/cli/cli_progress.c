@@ -18,7 +18,8 @@ static double now_s(void)
 
 void cli_progress_begin(cli_progress *p, const char *what)
 {
-    *p = (cli_progress){.what = what, .t0 = now_s(), .tty = isatty(fileno(stderr)) == 1};
+    double t = now_s();
+    *p = (cli_progress){.what = what, .begin = t, .t0 = t, .tty = isatty(fileno(stderr)) == 1};
 }
 
 void cli_progress_update(cli_progress *p, double fraction)
@@ -26,7 +27,7 @@ void cli_progress_update(cli_progress *p, double fraction)
     if (!p->tty)
         return;
     double t = now_s(), elapsed = t - p->t0;
-    if (elapsed < PROGRESS_DELAY_S || (p->shown && t - p->last < PROGRESS_PERIOD_S))
+    if (t - p->begin < PROGRESS_DELAY_S || (p->shown && t - p->last < PROGRESS_PERIOD_S))
         return;
     fraction = fraction > 0.0 ? (fraction < 1.0 ? fraction : 1.0) : 0.0;
     char bar[PROGRESS_WIDTH + 1];
@@ -42,6 +43,34 @@ void cli_progress_update(cli_progress *p, double fraction)
     fflush(stderr);
     p->shown = true;
     p->last = t;
+}
+
+void cli_progress_restart(cli_progress *p, const char *what)
+{
+    p->what = what;
+    p->t0 = now_s();
+}
+
+/* A trace's passes as a bar: "trace" for a single one, with the pass and its cut-off when
+ * --min-flux auto runs several. */
+static void trace_progress(void *user, int pass, double min_flux, double done)
+{
+    cli_trace_bar *b = user;
+    if (pass != b->pass) {
+        b->pass = pass;
+        snprintf(b->label, sizeof b->label, "trace, pass %d at min-flux %g", pass + 1, min_flux);
+        cli_progress_restart(&b->bar, b->label);
+    }
+    cli_progress_update(&b->bar, done);
+}
+
+void cli_trace_bar_begin(cli_trace_bar *b, trace_desc *desc)
+{
+    snprintf(b->label, sizeof b->label, "trace");
+    b->pass = 0;
+    cli_progress_begin(&b->bar, b->label);
+    desc->progress = trace_progress;
+    desc->progress_user = b;
 }
 
 void cli_progress_end(cli_progress *p)

@@ -188,7 +188,10 @@ static cx_status trace_scene(const render_opts *o, render_run *r, cx_diag *d)
     desc.plane_only = true; /* a beam that misses the plane adds nothing to the image */
     desc.threads = trace_cpu_count();
     double t0 = now_ms();
+    cli_trace_bar bar;
+    cli_trace_bar_begin(&bar, &desc);
     cx_status s = trace_run(&desc, &r->trace, d);
+    cli_progress_end(&bar.bar);
     r->trace_ms = now_ms() - t0;
     if (s == CX_OK)
         cli_warn_cutoff(&r->trace.stats);

@@ -142,8 +142,15 @@ static cx_status run_trace(const trace_opts *o, const scene *s, cx_diag *d)
     trace_desc desc;
     const cli_trace_opts *t = &o->trace;
     int requested = t->lambda_count ? t->lambda_count : t->wavelengths ? (int)t->wavelengths : 3;
+    cli_trace_bar bar;
+    bool traced = false;
     if (cli_caster_iors(&o->scene, s, &iors, d) == CX_OK &&
-        cli_trace_prepare(t, s, iors, &sm, &desc, d) == CX_OK && trace_run(&desc, &r, d) == CX_OK) {
+        cli_trace_prepare(t, s, iors, &sm, &desc, d) == CX_OK) {
+        cli_trace_bar_begin(&bar, &desc);
+        traced = trace_run(&desc, &r, d) == CX_OK;
+        cli_progress_end(&bar.bar);
+    }
+    if (traced) {
         cli_warn_cutoff(&r.stats);
         if (o->json)
             write_json(o, s, &sm, &r);

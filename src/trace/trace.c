@@ -399,9 +399,11 @@ static void trace_caster(trace_tracer *tr, int c, vec3 light, double e)
     if (!trace_begin_caster(tr, c))
         return;
     int faces = tr->poly->face_count;
-    for (int f = 0; f < faces && tr->status == CX_OK; f++)
+    for (int f = 0; f < faces && tr->status == CX_OK; f++) {
         for (int k = 0; k < tr->desc->samples->count && tr->status == CX_OK; k++)
             trace_pair(tr, k, f, light, e);
+        trace_report(tr, (c + (double)(f + 1) / faces) / tr->desc->scene->caster_count);
+    }
 }
 
 void trace_reset_result(trace_result *r)
@@ -426,15 +428,17 @@ static long default_max_beams(void)
                                                   : (long)fit;
 }
 
-/* The tracer of a run, cutting beams under min_flux of their sample's incident flux (≤ 0:
- * no cut-off). */
+/* The tracer of a pass of a run, cutting beams under min_flux of their sample's incident flux
+ * (≤ 0: no cut-off). */
 static void init_tracer(trace_tracer *tr, const trace_desc *desc, trace_result *r, vec3 light,
-                        double e, double min_flux)
+                        double e, double min_flux, int pass)
 {
     *tr = (trace_tracer){.desc = desc,
                          .r = r,
                          .s = r->scratch,
                          .st = &r->stats,
+                         .min_flux = min_flux,
+                         .pass = pass,
                          .status = CX_OK};
     tr->depth = desc->depth > 0 ? desc->depth : TRACE_DEFAULT_DEPTH;
     tr->max_beams = desc->max_beams > 0 ? desc->max_beams : default_max_beams();
@@ -486,7 +490,7 @@ cx_status trace_check(const trace_desc *desc, cx_diag *d)
 
 /* One pass of a run at the cut-off min_flux: the exit beams in r, not yet batched, and the
  * stats. */
-static cx_status trace_pass(const trace_desc *desc, trace_result *r, double min_flux,
+static cx_status trace_pass(const trace_desc *desc, trace_result *r, double min_flux, int pass,
                             cx_diag *d)
 {
     trace_reset_result(r);
@@ -495,7 +499,7 @@ static cx_status trace_pass(const trace_desc *desc, trace_result *r, double min_
     vec3 light = vec3_normalize(l->direction);
     double e = l->intensity * rgb_luminance(l->color);
     trace_tracer tr;
-    init_tracer(&tr, desc, r, light, e, min_flux);
+    init_tracer(&tr, desc, r, light, e, min_flux, pass);
     if (!trace_grow((void **)&r->scratch->path, &r->scratch->path_capacity, tr.depth + 2L,
                     sizeof *r->scratch->path))
         return diag_fail(d, CX_RUNTIME, "trace: out of memory");
@@ -505,7 +509,7 @@ static cx_status trace_pass(const trace_desc *desc, trace_result *r, double min_
     if (!trace_parallel(&tr, desc->threads > 1 ? desc->threads : 1, light, e)) {
         if (tr.status == CX_OK) { /* the budget was spent on threads: redo in order */
             trace_reset_result(r);
-            init_tracer(&tr, desc, r, light, e, min_flux);
+            init_tracer(&tr, desc, r, light, e, min_flux, pass);
         }
         for (int c = 0; c < desc->scene->caster_count && tr.status == CX_OK; c++)
             trace_caster(&tr, c, light, e);
@@ -536,7 +540,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     double min_flux = start, lower = 1.0;
     int passes = 0;
     for (;;) {
-        if (trace_pass(desc, r, min_flux, d) != CX_OK)
+        if (trace_pass(desc, r, min_flux, passes, d) != CX_OK)
             return d->status;
         passes++;
         if (!desc->min_flux_auto || !(min_flux > 0.0) || auto_done(&r->stats, min_flux))
@@ -547,7 +551,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     /* A lowered cut-off that spent the budget: the one before it, which did not, is kept. */
     if (passes > 1 && r->stats.cut_by_budget > 0) {
         min_flux = start / (lower / 10.0);
-        if (trace_pass(desc, r, min_flux, d) != CX_OK)
+        if (trace_pass(desc, r, min_flux, passes, d) != CX_OK)
             return d->status;
         passes++;
     }

@@ -75,6 +75,11 @@ typedef struct trace_desc {
                                       each taking the next one when it is free. The beams
                                       and batches are the same; the energy totals agree to
                                       rounding */
+    /* Called now and then on the calling thread while the beams are traced, with the pass
+     * (0, or more with min_flux_auto), its cut-off, and the share of the casters' faces
+     * taken in it; NULL → not called. */
+    void (*progress)(void *user, int pass, double min_flux, double done);
+    void *progress_user;
 } trace_desc;
 
 /* One event of a path: the face and what happened there. */

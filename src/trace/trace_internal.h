@@ -242,6 +242,8 @@ typedef struct trace_tracer {
     /* The absolute cut-off of the current sample: min_flux times that sample's incident flux,
      * which is its luminous share times the flux per unit share. */
     double flux_min, flux_min_per_luminance;
+    double min_flux; /* the run's cut-off (the share), and its pass, for desc->progress */
+    int pass;
     /* the budget: the most beams kept, and the most trace_kept_bytes */
     long max_beams, max_bytes;
     double scale; /* the caster's bounding-box diagonal */
@@ -257,6 +259,14 @@ static inline bool trace_out_of_memory(trace_tracer *tr)
 {
     tr->status = CX_RUNTIME;
     return false;
+}
+
+/* Reports a pass's progress (desc->progress): `done` of the casters' faces taken. Only the
+ * calling thread's tracer reports. */
+static inline void trace_report(const trace_tracer *tr, double done)
+{
+    if (tr->desc->progress)
+        tr->desc->progress(tr->desc->progress_user, tr->pass, tr->min_flux, done);
 }
 
 /* Lit face f of the current caster receives `flux`: its external reflection leaves, the

@@ -34,6 +34,7 @@ typedef struct worker {
     double e;
     face_queue *queue;
     pthread_t id;
+    bool reports; /* the calling thread's worker: reports progress */
 } worker;
 
 /* A worker takes a caster's face with all its samples at a time, in sample order: the beams
@@ -56,6 +57,8 @@ static void *work(void *arg)
             for (int k = 0; k < samples && w->tr.status == CX_OK; k++)
                 trace_pair(&w->tr, k, f, w->light, w->e);
         }
+        if (w->reports)
+            trace_report(&w->tr, (double)end / (double)q->faces);
         if (end >= q->faces || w->tr.status != CX_OK)
             return NULL;
     }
@@ -235,7 +238,7 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
         return trace_out_of_memory(tr);
     }
     for (int k = 0; k < threads; k++) {
-        w[k].light = light, w[k].e = e, w[k].queue = &q;
+        w[k].light = light, w[k].e = e, w[k].queue = &q, w[k].reports = k == 0;
         if (!prepare(tr, &w[k], &tr->s->workers[k].r, threads)) {
             free(q.caster_face_first);
             return trace_out_of_memory(tr);
