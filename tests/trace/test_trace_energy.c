@@ -485,6 +485,17 @@ static void models(const char *dir)
     printf("models: %d traces balanced\n", traced);
 }
 
+/* Loads dir/file, a model of models/, into *s (a CHECK); false when it does not load. */
+static bool load_model(const char *dir, const char *file, scene *s)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    cx_diag d = {0};
+    bool ok = scene_load(path, &(scene_load_desc){0}, s, &d) == CX_OK;
+    CHECK(ok);
+    return ok;
+}
+
 /* The share of each sample's exit flux that the default cut-off loses (against a trace cut a
  * thousand times finer) into loss[0 .. n); returns the share of all the exit flux. */
 static double cutoff_loss(const scene *s, int n, double *loss)
@@ -516,11 +527,9 @@ static double cutoff_loss(const scene *s, int n, double *loss)
  * same cut-off would have cut each of N samples N/3 times deeper than at N = 3). */
 static void cutoff_per_sample(const char *dir)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/brilliant.gltf", dir);
     scene s;
-    cx_diag d = {0};
-    CHECK(scene_load(path, &(scene_load_desc){0}, &s, &d) == CX_OK);
+    if (!load_model(dir, "brilliant.gltf", &s))
+        return;
     double loss3[3], loss12[12];
     double all3 = cutoff_loss(&s, 3, loss3), all12 = cutoff_loss(&s, 12, loss12);
     double lo = loss3[0], hi = loss3[0];
@@ -539,11 +548,10 @@ static void cutoff_per_sample(const char *dir)
  * lower cut-off would spend the budget, the run keeps the one before. */
 static void cutoff_auto(const char *dir)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/brilliant.gltf", dir);
     scene s;
+    if (!load_model(dir, "brilliant.gltf", &s))
+        return;
     cx_diag d = {0};
-    CHECK(scene_load(path, &(scene_load_desc){0}, &s, &d) == CX_OK);
     optics_samples sm;
     CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = 3}, &d) == CX_OK);
     trace_desc desc = {.scene = &s, .samples = &sm};
