@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli/cli.h"
 #include "gpu/gpu_render.h"
@@ -52,13 +51,6 @@ typedef struct bench_state {
     gpu_renderer renderer;
     bool dispersive;
 } bench_state;
-
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
-}
 
 static int compare_doubles(const void *a, const void *b)
 {
@@ -232,18 +224,18 @@ static cx_status bench_moving_light(const bench_opts *o, bench_state *b, cx_diag
     if (s == CX_OK)
         s = gpu_render_frame(&b->renderer, &f, NULL, &warm, d);
     for (int k = 0; s == CX_OK && k < 2 * o->frames; k++) {
-        double a = 0.01 * (k + 1), t0 = now_ms();
+        double a = 0.01 * (k + 1), t0 = cli_now_ms();
         vec3 dir = vec3_make(dir0.x * cos(a) - dir0.z * sin(a), dir0.y,
                              dir0.x * sin(a) + dir0.z * cos(a));
         gpu_frame_stats st = {0};
         s = scene_set_light_direction(&b->scene, dir, d);
         if (s == CX_OK)
             s = retrace(b, c.wavelengths, d);
-        double t1 = now_ms();
+        double t1 = cli_now_ms();
         if (s == CX_OK)
             s = k % 2 ? gpu_render_frame(&b->renderer, &f, NULL, &st, d)
                       : gpu_render_plane(&b->renderer, &f, &st, d);
-        double *end = ms + (size_t)(k % 2) * per_end, total = now_ms() - t0;
+        double *end = ms + (size_t)(k % 2) * per_end, total = cli_now_ms() - t0;
         double stage[STAGES] = {total, t1 - t0, st.upload_ms, st.gpu_ms, st.readback_ms};
         stage[STAGE_OTHER] = total - stage[STAGE_TRACE] - st.upload_ms - st.gpu_ms - st.readback_ms;
         for (int i = 0; i < STAGES; i++)

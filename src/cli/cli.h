@@ -121,6 +121,8 @@ cx_status cli_parse_integrate(const char *v, const char *what, gpu_integrate *mo
                               cx_diag *d);
 /* 1 when arg is -h or --help. */
 bool cli_is_help(const char *arg);
+/* A monotonic clock in milliseconds, for the commands' stage times. */
+double cli_now_ms(void);
 
 /* A progress bar on stderr for long work: drawn only where stderr is a terminal, from half a
  * second into the work, at most ten times a second, with the time left; erased by

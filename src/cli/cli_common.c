@@ -7,6 +7,7 @@
 #include <string.h>
 #include <strings.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "caustics_config.h"
@@ -54,6 +55,13 @@ cx_status cli_option_value(int argc, char **argv, int *i, const char **value, cx
     *i += 1;
     *value = argv[*i];
     return CX_OK;
+}
+
+double cli_now_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
 }
 
 cx_status cli_check_output(const char *path, const char *what, cx_diag *d)

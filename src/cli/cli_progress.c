@@ -1,6 +1,5 @@
 /* A progress bar on stderr for long work (cli.h). */
 #include <stdio.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli/cli.h"
@@ -9,16 +8,9 @@
 #define PROGRESS_PERIOD_S 0.1 /* the most often it is redrawn */
 #define PROGRESS_WIDTH 30
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 void cli_progress_begin(cli_progress *p, const char *what)
 {
-    double t = now_s();
+    double t = 1e-3 * cli_now_ms();
     *p = (cli_progress){.what = what, .begin = t, .t0 = t, .tty = isatty(fileno(stderr)) == 1};
 }
 
@@ -26,7 +18,7 @@ void cli_progress_update(cli_progress *p, double fraction)
 {
     if (!p->tty)
         return;
-    double t = now_s(), elapsed = t - p->t0;
+    double t = 1e-3 * cli_now_ms(), elapsed = t - p->t0;
     if (t - p->begin < PROGRESS_DELAY_S || (p->shown && t - p->last < PROGRESS_PERIOD_S))
         return;
     fraction = fraction > 0.0 ? (fraction < 1.0 ? fraction : 1.0) : 0.0;
@@ -48,7 +40,7 @@ void cli_progress_update(cli_progress *p, double fraction)
 void cli_progress_restart(cli_progress *p, const char *what)
 {
     p->what = what;
-    p->t0 = now_s();
+    p->t0 = 1e-3 * cli_now_ms();
 }
 
 /* A trace's passes as a bar: "trace" for a single one, with the pass and its cut-off when

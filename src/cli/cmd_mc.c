@@ -5,7 +5,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli/cli.h"
 #include "io/image.h"
@@ -205,13 +204,6 @@ static cx_status write_outputs(const mc_cli *c, const mc_image *img, double tota
 
 /* ---- the command ----------------------------------------------------------------------- */
 
-static double wall_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
 /* The pilot's extent (mc_run with no extent) and, when no height was given, a height that
  * keeps the pixels square. */
 static cx_status choose_extent(mc_cli *c, cx_diag *d)
@@ -242,7 +234,7 @@ static void mc_progress(void *user, long long started, long long total)
 
 static cx_status run_mc(mc_cli *c, scene *s, cx_diag *d)
 {
-    double t0 = wall_ms();
+    double t0 = cli_now_ms();
     optics_ior_model *ior;
     if (cli_caster_iors(&c->scene, s, &ior, d) != CX_OK)
         return d->status;
@@ -256,7 +248,7 @@ static cx_status run_mc(mc_cli *c, scene *s, cx_diag *d)
     cx_status run = choose_extent(c, d) == CX_OK ? mc_run(&c->desc, &img, d) : d->status;
     cli_progress_end(&bar);
     if (run == CX_OK) {
-        double total_ms = wall_ms() - t0;
+        double total_ms = cli_now_ms() - t0;
         printf("mc: %lld photons, plane flux %.9g +- %.3g lm of %.9g entering, %.1f ms "
                "(%.3g photons/s)\n", img.photons, img.plane_flux, img.plane_flux_stderr,
                img.incident_flux, img.ms, img.ms > 0 ? img.photons / (img.ms * 1e-3) : 0.0);

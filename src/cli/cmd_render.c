@@ -4,7 +4,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli/cli.h"
 #include "gpu/gpu_render.h"
@@ -159,13 +158,6 @@ static cx_status parse_args(int argc, char **argv, render_opts *o, cx_diag *d)
 
 /* ---- the work ------------------------------------------------------------------------- */
 
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
-}
-
 typedef struct render_run {
     scene scene;
     optics_ior_model *iors;
@@ -187,12 +179,12 @@ static cx_status trace_scene(const render_opts *o, render_run *r, cx_diag *d)
         return d->status;
     desc.plane_only = true; /* a beam that misses the plane adds nothing to the image */
     desc.threads = trace_cpu_count();
-    double t0 = now_ms();
+    double t0 = cli_now_ms();
     cli_trace_bar bar;
     cli_trace_bar_begin(&bar, &desc);
     cx_status s = trace_run(&desc, &r->trace, d);
     cli_progress_end(&bar.bar);
-    r->trace_ms = now_ms() - t0;
+    r->trace_ms = cli_now_ms() - t0;
     if (s == CX_OK)
         cli_warn_cutoff(&r->trace.stats);
     return s;
@@ -298,13 +290,13 @@ int cli_render(int argc, char **argv)
         diag_print(&d);
         return d.status;
     }
-    double t0 = now_ms();
+    double t0 = cli_now_ms();
     static render_run r;
     memset(&r, 0, sizeof r);
     cx_status s = trace_scene(&o, &r, &d);
     if (s == CX_OK)
         s = render_scene(&o, &r, &d);
-    r.total_ms = now_ms() - t0;
+    r.total_ms = cli_now_ms() - t0;
     if (s == CX_OK)
         s = write_outputs(&o, &r, &d);
     if (s == CX_OK && o.stats)
