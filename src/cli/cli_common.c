@@ -359,7 +359,9 @@ const char *cli_trace_options_help(void)
                  "  --lambdas L1,L2,...  explicit wavelengths in nm, increasing, 380..780\n"
                  "  --depth D            interactions inside per path, 1..%d (default %d)\n"
                  "  --min-flux F         cut beams under F x the incident flux of their\n"
-                 "                       wavelength sample, 0..1 (default %g; 0 = no cut-off)\n"
+                 "                       wavelength sample, or under %g F x the flux their\n"
+                 "                       face let in where that is less; 0..1 (default %g;\n"
+                 "                       0 = no cut-off)\n"
                  "  --min-flux auto      from the default, ten times lower and traced again\n"
                  "                       until the cut-off takes at most %g %% of the incident\n"
                  "                       flux (or the budget binds)\n"
@@ -369,7 +371,7 @@ const char *cli_trace_options_help(void)
                  "                       N x %ld bytes of results, which long paths fill\n"
                  "                       first; what it cuts is counted and warned of\n",
                  REPORT_AUTO_DEFAULT_TOLERANCE, TRACE_MAX_DEPTH, TRACE_DEFAULT_DEPTH,
-                 TRACE_DEFAULT_MIN_FLUX, 100.0 * TRACE_AUTO_DIM_SHARE,
+                 TRACE_FACE_WEIGHT, TRACE_DEFAULT_MIN_FLUX, 100.0 * TRACE_AUTO_DIM_SHARE,
                  (long)TRACE_DEFAULT_MAX_BEAMS, TRACE_BYTES_PER_BEAM);
     return help;
 }
@@ -439,7 +441,8 @@ void cli_warn_cutoff(const trace_stats *st)
                   "incident flux was cut off untraced (--max-beams raises it)",
                   st->max_beams, (double)st->max_bytes * 1e-6, percent * st->budget_flux);
     if (percent * st->dim_flux > CLI_WARN_DIM_PERCENT)
-        diag_warn("the flux cut-off (%g of each sample's incident flux) cut off %.3g %% of the "
+        diag_warn("the flux cut-off (%g of each sample's incident flux, or less for a face "
+                  "that lets in little) cut off %.3g %% of the "
                   "incident flux, in %ld beams too dim for it (a lower --min-flux, or --min-flux "
                   "auto, traces them)",
                   st->min_flux, percent * st->dim_flux, st->cut_by_flux);

@@ -387,6 +387,10 @@ void trace_pair(trace_tracer *tr, int k, int f, vec3 light, double e)
     }
     double flux = face_flux(desc, tr->caster, f, k, light, e);
     if (flux > 0.0) {
+        /* The face's beams are cut at its sample's cut-off, or at a share of what it lets in
+         * where that is lower (TRACE_FACE_WEIGHT). */
+        double own = tr->min_flux > 0.0 ? TRACE_FACE_WEIGHT * tr->min_flux * flux : 0.0;
+        tr->flux_cut = own < tr->flux_min ? own : tr->flux_min;
         trace_sum_add(&tr->incident, flux);
         trace_enter_face(tr, f, light, flux);
     }

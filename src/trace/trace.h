@@ -32,6 +32,11 @@
 #define TRACE_DEFAULT_DEPTH 8
 /* Of each sample's own incident flux: what 1e-6 of the whole cuts from the mean sample at N = 3. */
 #define TRACE_DEFAULT_MIN_FLUX 3e-6
+/* A face that lets in little of its sample's flux has its beams cut at min_flux times this
+ * many times its own flux instead: at the default, a beam under 0.9 % of what its face let in.
+ * The faces of a finely tessellated caster each let in a sliver, under the sample-wide cut-off
+ * from the start; with this they keep their light, as the few faces of a gem do. */
+#define TRACE_FACE_WEIGHT 3000.0
 /* min_flux_auto: the most of the incident flux the flux cut-off may take, and the lowest
  * cut-off it tries. */
 #define TRACE_AUTO_DIM_SHARE 1e-3
@@ -50,8 +55,10 @@ typedef struct trace_desc {
     int depth;                     /* 0 → TRACE_DEFAULT_DEPTH: interactions inside per path */
     double min_flux;               /* 0 → default; < 0 → no cut-off. Relative to the
                                       incident flux of the beam's own wavelength sample, so
-                                      each sample is cut alike whatever N is; applies to
-                                      every beam, inside or exiting */
+                                      each sample is cut alike whatever N is, or to
+                                      TRACE_FACE_WEIGHT times the flux its entry face let in
+                                      where that is less; applies to every beam, inside or
+                                      exiting */
     bool min_flux_auto;            /* true: min_flux (or the default) is where the cut-off
                                       starts; the run is traced again with it ten times lower
                                       until it takes at most TRACE_AUTO_DIM_SHARE of the

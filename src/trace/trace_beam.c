@@ -238,7 +238,7 @@ static bool emit_beam(trace_tracer *tr, const trace_vtx *v, int n, vec3 dir, dou
 
 static bool too_small(const trace_tracer *tr, double flux)
 {
-    return !(flux > 0.0) || flux < tr->flux_min;
+    return !(flux > 0.0) || flux < tr->flux_cut;
 }
 static bool budget_spent(const trace_tracer *tr)
 {

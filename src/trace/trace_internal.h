@@ -242,6 +242,7 @@ typedef struct trace_tracer {
     /* The absolute cut-off of the current sample: min_flux times that sample's incident flux,
      * which is its luminous share times the flux per unit share. */
     double flux_min, flux_min_per_luminance;
+    double flux_cut; /* the cut-off of the current face's beams: flux_min, or less (trace_pair) */
     double min_flux; /* the run's cut-off (the share), and its pass, for desc->progress */
     int pass;
     /* the budget: the most beams kept, and the most trace_kept_bytes */

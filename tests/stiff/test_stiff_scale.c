@@ -1,7 +1,7 @@
 /* Extreme sizes through the exact tracer (DESIGN §7): the same gem at 1e-4 m and 1e4 m and
  * 1e6 m from the origin casts the same caustic up to scale; N = 1 and N = 1000 samples; a
  * mesh of 10⁶ triangles is built and traced in bounded time and memory, and the beam budget
- * cuts what it must and counts it. */
+ * cuts what it must and counts it; a sphere tessellated finer keeps its light. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -224,6 +224,45 @@ static void walked_sphere(void)
     free(idx);
 }
 
+/* The light of a glass sphere does not depend on how finely it is tessellated, once it is
+ * fine: at the default cut-off the plane flux of a 60 × 120 and a 150 × 300 sphere (7 080 and
+ * 43 110 faces) agree to 0.5 %, and the cut-off takes under 6 % of the incident flux of
+ * either. A cut-off of the sample's incident flux alone cut the finer sphere's beams from
+ * their first face on: 15 % of its flux, and 6 % less reached the plane. */
+static double sphere_plane_share(int bands, int sectors)
+{
+    vec3 *pos;
+    int *idx;
+    int tris = uv_sphere(bands, sectors, &pos, &idx), nv = (bands - 1) * sectors + 2;
+    scene_polyhedron p;
+    cx_diag d = {0};
+    CHECK(scene_polyhedron_build(&p, pos, nv, idx, tris, "uv sphere", &d) == CX_OK);
+    fixture f;
+    fixture_init(&f, &p, 1.5, vec3_make(0.3, -1, 0.2), vec3_make(0, 1, 0), -2.0);
+    optics_ior_model m = optics_make_khr_ior(1.5, 0.0);
+    trace_desc desc = {.scene = &f.scene, .samples = &f.samples, .ior = &m};
+    trace_result r = {0};
+    CHECK(stiff_trace(&desc, &r, "tessellated sphere"));
+    const trace_stats *st = &r.stats;
+    double share = st->plane_flux / st->incident_flux;
+    CHECK(st->dim_flux <= 0.06 * st->incident_flux && st->cut_by_budget == 0);
+    printf("sphere of %d faces: %d beams, plane flux %.4f and flux cut-off %.4f of the "
+           "incident\n",
+           p.face_count, r.beam_count, share, st->dim_flux / st->incident_flux);
+    trace_result_free(&r);
+    fixture_free(&f);
+    scene_polyhedron_free(&p);
+    free(pos);
+    free(idx);
+    return share;
+}
+
+static void tessellated_sphere(void)
+{
+    double coarse = sphere_plane_share(60, 120), fine = sphere_plane_share(150, 300);
+    CHECK_REL(fine, coarse, 5e-3);
+}
+
 static void million_triangles(void)
 {
     vec3 *pos;
@@ -265,11 +304,13 @@ static void million_triangles(void)
            tris, p.face_count, flat, build_s, trace_s, r.beam_count, r.stats.cut_by_budget,
            r.stats.cutoff_flux / r.stats.incident_flux, r.stats.budget_flux / r.stats.incident_flux,
            r.stats.flood_fallbacks, r.stats.energy_error, max_rss_kb() / 1024);
-    /* Traced whole at the default cut-off: the walks start next to where they end (a cube
-     * map of exit faces), and a beam whose flood fill met a piece too thin to keep is flooded
-     * again across every edge, not clipped by all 433 394 faces (each took a minute here). */
+    /* Traced whole, each face's refracted beam cut up by the far side (a cut-off of 1e-4 keeps
+     * its beams over 30 % of the face's flux: the default keeps a million beams, the budget):
+     * the walks start next to where they end (a cube map of exit faces), and a beam whose
+     * flood fill met a piece too thin to keep is flooded again across every edge, not clipped
+     * by all 433 394 faces (each took a minute here). */
     desc.max_beams = 0;
-    desc.min_flux = 0.0;
+    desc.min_flux = 1e-4;
     t0 = stiff_now();
     cx_diag td = {0};
     CHECK(trace_run(&desc, &r, &td) == CX_OK);
@@ -306,6 +347,7 @@ int main(void)
     same_caustic();
     sample_counts();
     walked_sphere();
+    tessellated_sphere();
     million_triangles();
     return check_finish();
 }
