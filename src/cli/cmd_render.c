@@ -190,6 +190,11 @@ static cx_status trace_scene(const render_opts *o, render_run *r, cx_diag *d)
     return s;
 }
 
+static void render_progress(void *user, double done)
+{
+    cli_progress_update(user, done);
+}
+
 static cx_status render_scene(const render_opts *o, render_run *r, cx_diag *d)
 {
     vk_context_desc vk = {.has_device_index = o->has_device, .device_index = o->device};
@@ -202,7 +207,16 @@ static cx_status render_scene(const render_opts *o, render_run *r, cx_diag *d)
                         .integrate = o->integrate, .blend_k = o->blend_k,
                         .direct_off = o->direct_off, .has_extent = o->has_extent};
     memcpy(f.extent, o->extent, sizeof f.extent);
-    return gpu_render_frame(&r->renderer, &f, &r->image, &r->frame, d);
+    /* In steps, for a bar, only where one can be drawn: elsewhere in one submission. */
+    cli_progress bar;
+    cli_progress_begin(&bar, "render");
+    if (bar.tty) {
+        f.progress = render_progress;
+        f.progress_user = &bar;
+    }
+    cx_status s = gpu_render_frame(&r->renderer, &f, &r->image, &r->frame, d);
+    cli_progress_end(&bar);
+    return s;
 }
 
 static void mode_name(const render_opts *o, char *buf, size_t size)

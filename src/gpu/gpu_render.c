@@ -394,16 +394,22 @@ static void timestamp(const gpu_renderer *r, VkCommandBuffer cmd, VkPipelineStag
         vkCmdWriteTimestamp2(cmd, stage, r->targets->queries, query);
 }
 
+/* The frame's constants, for every stage: each command buffer needs them anew. */
+static void push_constants(const gpu_renderer *r, VkCommandBuffer cmd, const gpu_push *push)
+{
+    vkCmdPushConstants(cmd, r->pipelines->layout,
+                       VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT |
+                           VK_SHADER_STAGE_FRAGMENT_BIT,
+                       0, sizeof *push, push);
+}
+
 static void record_compute(const gpu_renderer *r, VkCommandBuffer cmd, const gpu_plan *plan,
                            const gpu_push *push)
 {
     const gpu_pipelines *p = r->pipelines;
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p->layout, 0, 1, &p->set, 0,
                             NULL);
-    vkCmdPushConstants(cmd, p->layout,
-                       VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT |
-                           VK_SHADER_STAGE_FRAGMENT_BIT,
-                       0, sizeof *push, push);
+    push_constants(r, cmd, push);
     /* Later passes read what earlier ones wrote as storage, and some of it as texels. */
     const VkAccessFlags2 reads = VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
                                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
@@ -433,15 +439,26 @@ static void to_attachment(VkCommandBuffer cmd, VkImage image)
                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT);
 }
 
-/* Renders into the target image, cleared first. */
-static void begin_rendering(const gpu_renderer *r, VkCommandBuffer cmd)
+/* Renders into the target image, cleared first, or (a later step of a frame, run_steps) kept
+ * as the earlier steps left it. */
+static void begin_rendering(const gpu_renderer *r, VkCommandBuffer cmd, bool clear)
 {
     const gpu_targets *t = r->targets;
-    to_attachment(cmd, t->image);
+    if (clear)
+        to_attachment(cmd, t->image);
+    else /* the earlier steps' blending is done before this one's reads and writes */
+        vk_image_barrier(cmd, t->image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                         VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                             VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT);
     VkRenderingAttachmentInfo colour = {.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
                                         .imageView = t->view,
                                         .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                        .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+                                        .loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR
+                                                        : VK_ATTACHMENT_LOAD_OP_LOAD,
                                         .storeOp = VK_ATTACHMENT_STORE_OP_STORE};
     VkRect2D area = {{0, 0}, {(uint32_t)r->width, (uint32_t)r->height}};
     VkRenderingInfo info = {.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
@@ -455,28 +472,52 @@ static void begin_rendering(const gpu_renderer *r, VkCommandBuffer cmd)
     vkCmdSetScissor(cmd, 0, 1, &area);
 }
 
-static void record_raster(const gpu_renderer *r, VkCommandBuffer cmd, const gpu_frame_desc *desc,
-                          const gpu_plan *plan)
+/* The three packed lists (compact.comp), each as long as its counter says: the records shaded
+ * at points of the pixel, those whose polygon flips, those shaded per pixel. List l's command
+ * k lies at list_offset(plan, l, k) in list_buffer(r, l) and is drawn by list_pipeline. */
+#define LIST_COUNT 3
+
+static VkBuffer list_buffer(const gpu_renderer *r, int l)
+{
+    return r->targets->buffers[l < 2 ? GPU_BINDING_DRAWS : GPU_BINDING_DRAWS_PIXEL].buffer;
+}
+
+static VkDeviceSize list_offset(const gpu_plan *plan, int l, long command)
+{
+    long first = l == 0 ? plan->sweep_count : l == 1 ? 2 * plan->sweep_count : 0;
+    return (VkDeviceSize)(first + command) * sizeof(VkDrawIndirectCommand);
+}
+
+static VkPipeline list_pipeline(const gpu_renderer *r, const gpu_frame_desc *desc, int l)
 {
     const gpu_pipelines *p = r->pipelines;
-    begin_rendering(r, cmd);
+    return desc->fill_only ? p->fill : l == 0 ? p->caustic : l == 1 ? p->caustic_flip
+                                                                    : p->caustic_pixel;
+}
+
+/* Begins rendering (cleared, or kept from the step before), with the direct light when
+ * cleared. */
+static void begin_raster(const gpu_renderer *r, VkCommandBuffer cmd, const gpu_plan *plan,
+                         bool clear)
+{
+    const gpu_pipelines *p = r->pipelines;
+    begin_rendering(r, cmd, clear);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->layout, 0, 1, &p->set, 0,
                             NULL);
-    if (plan->direct_irradiance > 0.0) {
+    if (clear && plan->direct_irradiance > 0.0) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->direct);
         vkCmdDraw(cmd, 3, 1, 0, 0);
     }
-    /* The three packed lists (compact.comp), each as long as its counter says: the records
-     * shaded at points of the pixel, those whose polygon flips, those shaded per pixel. */
-    const int lists[3] = {GPU_BINDING_DRAWS, GPU_BINDING_DRAWS, GPU_BINDING_DRAWS_PIXEL};
-    const long offsets[3] = {plan->sweep_count, 2 * plan->sweep_count, 0};
-    VkPipeline pipelines[3] = {p->caustic, p->caustic_flip, p->caustic_pixel};
+}
+
+static void record_raster(const gpu_renderer *r, VkCommandBuffer cmd, const gpu_frame_desc *desc,
+                          const gpu_plan *plan)
+{
+    begin_raster(r, cmd, plan, true);
     VkBuffer counters = r->targets->buffers[GPU_BINDING_COUNTERS].buffer;
-    for (int l = 0; l < 3 && plan->sweep_count > 0; l++) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                          desc->fill_only ? p->fill : pipelines[l]);
-        vkCmdDrawIndirectCount(cmd, r->targets->buffers[lists[l]].buffer,
-                               (VkDeviceSize)offsets[l] * sizeof(VkDrawIndirectCommand), counters,
+    for (int l = 0; l < LIST_COUNT && plan->sweep_count > 0; l++) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, list_pipeline(r, desc, l));
+        vkCmdDrawIndirectCount(cmd, list_buffer(r, l), list_offset(plan, l, 0), counters,
                                (VkDeviceSize)(GPU_COUNTER_DRAWS + l) * sizeof(uint32_t),
                                (uint32_t)plan->sweep_count, sizeof(VkDrawIndirectCommand));
     }
@@ -508,18 +549,20 @@ static void record_keep(const gpu_renderer *r, VkCommandBuffer cmd)
                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
 }
 
-static cx_status run_commands(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_plan *plan,
-                              const gpu_push *push, bool keep, cx_diag *d)
+/* The compute pass between the first two timestamps. */
+static void record_frame_start(const gpu_renderer *r, VkCommandBuffer cmd, const gpu_plan *plan,
+                               const gpu_push *push)
 {
-    VkCommandBuffer cmd;
-    if (vk_commands_begin(r->ctx, &cmd, d) != CX_OK)
-        return d->status;
     if (r->ctx->timestamp_valid_bits)
         vkCmdResetQueryPool(cmd, r->targets->queries, 0, QUERY_COUNT);
     timestamp(r, cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, QUERY_START);
     record_compute(r, cmd, plan, push);
     timestamp(r, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, QUERY_COMPUTED);
-    record_raster(r, cmd, desc, plan);
+}
+
+/* After the raster: the image kept or copied out, between the last two timestamps. */
+static void record_frame_end(const gpu_renderer *r, VkCommandBuffer cmd, bool keep)
+{
     timestamp(r, cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, QUERY_RASTERISED);
     if (keep)
         record_keep(r, cmd);
@@ -527,7 +570,93 @@ static cx_status run_commands(gpu_renderer *r, const gpu_frame_desc *desc, const
         record_readback(r, cmd);
     timestamp(r, cmd, keep ? VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT : VK_PIPELINE_STAGE_2_COPY_BIT,
               QUERY_COPIED);
+}
+
+static cx_status run_commands(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_plan *plan,
+                              const gpu_push *push, bool keep, cx_diag *d)
+{
+    VkCommandBuffer cmd;
+    if (vk_commands_begin(r->ctx, &cmd, d) != CX_OK)
+        return d->status;
+    record_frame_start(r, cmd, plan, push);
+    record_raster(r, cmd, desc, plan);
+    record_frame_end(r, cmd, keep);
     return vk_commands_submit_wait(r->ctx, cmd, d);
+}
+
+/* ---- one frame in steps, for a progress bar -------------------------------------------- */
+
+/* Each step's submission takes about this long, once the first few have been timed. */
+#define STEP_TARGET_MS 50.0
+
+/* Records at most `most` draw commands into cmd, from command *command of list *list on
+ * (counts: each list's command count), and moves that position past them. Returns how many it
+ * recorded. */
+static long record_step_draws(const gpu_renderer *r, VkCommandBuffer cmd,
+                              const gpu_frame_desc *desc, const gpu_plan *plan,
+                              const long *counts, int *list, long *command, long most)
+{
+    long recorded = 0;
+    while (*list < LIST_COUNT && recorded < most) {
+        long n = counts[*list] - *command;
+        n = n < most - recorded ? n : most - recorded;
+        if (n > 0) {
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, list_pipeline(r, desc, *list));
+            vkCmdDrawIndirect(cmd, list_buffer(r, *list), list_offset(plan, *list, *command),
+                              (uint32_t)n, sizeof(VkDrawIndirectCommand));
+            *command += n;
+            recorded += n;
+        }
+        if (*command >= counts[*list])
+            (*list)++, *command = 0;
+    }
+    return recorded;
+}
+
+/* The same frame as run_commands in several submissions, for desc->progress: the compute
+ * pass, whose counters then give each list's command count, and the raster in steps of draw
+ * commands sized to take about STEP_TARGET_MS each, in the same order, so the image is the
+ * same. Each step costs a round trip, which a fast frame does not need. */
+static cx_status run_steps(gpu_renderer *r, const gpu_frame_desc *desc, const gpu_plan *plan,
+                           const gpu_push *push, bool keep, cx_diag *d)
+{
+    VkCommandBuffer cmd;
+    if (vk_commands_begin(r->ctx, &cmd, d) != CX_OK)
+        return d->status;
+    record_frame_start(r, cmd, plan, push);
+    if (vk_commands_submit_wait(r->ctx, cmd, d) != CX_OK)
+        return d->status;
+    const uint32_t *counters = r->targets->buffers[GPU_BINDING_COUNTERS].mapped;
+    long counts[LIST_COUNT], total = 0, done = 0, step = 16;
+    for (int l = 0; l < LIST_COUNT; l++)
+        total += counts[l] = counters[GPU_COUNTER_DRAWS + l] < (uint32_t)plan->sweep_count
+                                 ? (long)counters[GPU_COUNTER_DRAWS + l]
+                                 : plan->sweep_count; /* as vkCmdDrawIndirectCount's maximum */
+    int list = 0;
+    long command = 0;
+    for (bool first = true;; first = false) {
+        if (vk_commands_begin(r->ctx, &cmd, d) != CX_OK)
+            return d->status;
+        push_constants(r, cmd, push);
+        begin_raster(r, cmd, plan, first);
+        done += record_step_draws(r, cmd, desc, plan, counts, &list, &command, step);
+        vkCmdEndRendering(cmd);
+        bool last = list >= LIST_COUNT;
+        if (last)
+            record_frame_end(r, cmd, keep);
+        double t0 = now_ms();
+        if (vk_commands_submit_wait(r->ctx, cmd, d) != CX_OK)
+            return d->status;
+        double took = now_ms() - t0;
+        desc->progress(desc->progress_user, total > 0 ? (double)done / (double)total : 1.0);
+        if (last)
+            return CX_OK;
+        /* the next step scaled to the target, at most four times this one, at least half */
+        double scale = took > 0.0 ? STEP_TARGET_MS / took : 4.0;
+        scale = scale < 0.5 ? 0.5 : scale > 4.0 ? 4.0 : scale;
+        step = (long)((double)step * scale);
+        step = step > 0 ? step : 1;
+    }
 }
 
 /* ---- one frame: results --------------------------------------------------------------- */
@@ -607,7 +736,8 @@ static cx_status render(gpu_renderer *r, const gpu_frame_desc *desc, gpu_image *
     gpu_push push = make_push(r, &plan, st.extent);
     double t1 = now_ms();
     if (s == CX_OK)
-        s = run_commands(r, desc, &plan, &push, keep, d);
+        s = desc->progress ? run_steps(r, desc, &plan, &push, keep, d)
+                           : run_commands(r, desc, &plan, &push, keep, d);
     double t2 = now_ms();
     if (s == CX_OK)
         s = read_timestamps(r, &st, t2 - t1, d);
