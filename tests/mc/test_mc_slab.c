@@ -10,6 +10,7 @@
 #include <stdio.h>
 
 #include "check.h"
+#include "models.h"
 #include "mc/mc.h"
 #include "mc_scenes.h"
 
@@ -169,15 +170,10 @@ static void test_absorbing_slab(void)
  * not lit and the light never reaches them, so the infinite-slab law holds exactly. */
 static void test_model_slab(const char *models_dir)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/slab.gltf", models_dir);
     scene s;
     cx_diag d = {0};
-    CHECK(scene_load(path, &(scene_load_desc){0}, &s, &d) == CX_OK);
-    if (d.status != CX_OK) {
-        fprintf(stderr, "%s\n", d.message);
+    if (!check_load_model(models_dir, "slab.gltf", &s))
         return;
-    }
     CHECK(scene_set_light_direction(&s, vec3_make(0, -1, 0), &d) == CX_OK);
     mc_desc desc = {.scene = &s, .photons = 300000, .seed = 2, .lambda_nm = OPTICS_LAMBDA_D_NM,
                     .width = 4, .height = 4, .extent = {-0.011, -0.011, 0.011, 0.011}};

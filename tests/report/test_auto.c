@@ -6,6 +6,7 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "models.h"
 #include "report/report.h"
 
 typedef struct pair {
@@ -65,14 +66,10 @@ static double measured_move(const scene *s, int n)
 
 static void test_model(const char *dir, const char *name, double pixel)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
     scene s;
     cx_diag d = {0};
-    if (scene_load(path, &(scene_load_desc){0}, &s, &d) != CX_OK) {
-        CHECK(!"model loads");
+    if (!check_load_model(dir, name, &s))
         return;
-    }
     report_auto_result a, b;
     report_auto_desc ad = {.scene = &s, .tolerance_px = 2.0, .pixel_size = pixel};
     CHECK(report_choose_wavelengths(&ad, &a, &d) == CX_OK);
@@ -93,11 +90,10 @@ static void test_model(const char *dir, const char *name, double pixel)
 
 static void test_no_dispersion(const char *dir)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/cube.gltf", dir);
     scene s;
     cx_diag d = {0};
-    CHECK(scene_load(path, &(scene_load_desc){0}, &s, &d) == CX_OK);
+    if (!check_load_model(dir, "cube.gltf", &s))
+        return;
     report_auto_result a;
     CHECK(report_choose_wavelengths(&(report_auto_desc){.scene = &s}, &a, &d) == CX_OK);
     CHECK(a.wavelengths == 1);

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "models.h"
 #include "mc/mc.h"
 #include "report/report.h"
 
@@ -64,14 +65,10 @@ static void flip_columns(float *rgb)
 
 static void test_model(gpu_renderer *ren, const char *dir, const char *name, long long photons)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
     scene s;
     cx_diag d = {0};
-    if (scene_load(path, &(scene_load_desc){0}, &s, &d) != CX_OK) {
-        CHECK(!"model loads");
+    if (!check_load_model(dir, name, &s))
         return;
-    }
     report_frame f = {0};
     report_frame_desc fd = {.scene = &s,
                             .wavelengths = SAMPLES,

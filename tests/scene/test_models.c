@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "models.h"
 #include "optics/optics.h"
 #include "scene/scene.h"
 
@@ -90,16 +91,9 @@ int main(int argc, char **argv)
     }
     scene first = {0};
     for (size_t k = 0; k < sizeof models / sizeof models[0]; k++) {
-        char path[1024];
-        snprintf(path, sizeof path, "%s/%s", argv[1], models[k].file);
         scene s;
-        cx_diag d = {0};
-        cx_status st = scene_load(path, &(scene_load_desc){0}, &s, &d);
-        CHECK(st == CX_OK);
-        if (st != CX_OK) {
-            fprintf(stderr, "%s\n", d.message);
+        if (!check_load_model(argv[1], models[k].file, &s))
             continue;
-        }
         check_scene(&s, &models[k]);
         if (models[k].ior == 2.42)
             check_diamond_indices(&s);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "models.h"
 #include "fixtures.h"
 #include "trace/trace_internal.h"
 
@@ -441,15 +442,10 @@ static void models(const char *dir)
     while ((e = readdir(dp)) != NULL) {
         if (!is_model(e->d_name))
             continue;
-        char path[1024];
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
         scene s;
         cx_diag d = {0};
-        if (scene_load(path, &(scene_load_desc){0}, &s, &d) != CX_OK) {
-            diag_print(&d);
-            CHECK(!"model loads");
+        if (!check_load_model(dir, e->d_name, &s))
             continue;
-        }
         optics_samples sm;
         CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = 3}, &d) == CX_OK);
         for (size_t l = 0; l < sizeof lights / sizeof lights[0]; l++) {
@@ -459,7 +455,7 @@ static void models(const char *dir)
             cx_diag td = {0};
             cx_status st = trace_run(&desc, &r, &td);
             if (st == CX_OK) {
-                check_result(&r, path);
+                check_result(&r, e->d_name);
                 traced++;
                 /* The gems are symmetric: rays through edges and vertices are common. The
                  * result is still the same bit for bit when traced again (caches warm) and
@@ -469,7 +465,7 @@ static void models(const char *dir)
                       trace_run(&desc, &again, &td) == CX_OK && same_result(&r, &again));
                 desc.threads = 3;
                 CHECK(trace_run(&desc, &again, &td) == CX_OK && same_result(&r, &again));
-                check_result(&again, path); /* the workers' counts and sums merged */
+                check_result(&again, e->d_name); /* the workers' counts and sums merged */
                 trace_result_free(&again);
             } else {
                 printf("%s: not traced: %s\n", e->d_name, td.message);
@@ -483,17 +479,6 @@ static void models(const char *dir)
     closedir(dp);
     CHECK(traced > 0);
     printf("models: %d traces balanced\n", traced);
-}
-
-/* Loads dir/file, a model of models/, into *s (a CHECK); false when it does not load. */
-static bool load_model(const char *dir, const char *file, scene *s)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", dir, file);
-    cx_diag d = {0};
-    bool ok = scene_load(path, &(scene_load_desc){0}, s, &d) == CX_OK;
-    CHECK(ok);
-    return ok;
 }
 
 /* The share of each sample's exit flux that the default cut-off loses (against a trace cut a
@@ -528,7 +513,7 @@ static double cutoff_loss(const scene *s, int n, double *loss)
 static void cutoff_per_sample(const char *dir)
 {
     scene s;
-    if (!load_model(dir, "brilliant.gltf", &s))
+    if (!check_load_model(dir, "brilliant.gltf", &s))
         return;
     double loss3[3], loss12[12];
     double all3 = cutoff_loss(&s, 3, loss3), all12 = cutoff_loss(&s, 12, loss12);
@@ -549,7 +534,7 @@ static void cutoff_per_sample(const char *dir)
 static void cutoff_auto(const char *dir)
 {
     scene s;
-    if (!load_model(dir, "brilliant.gltf", &s))
+    if (!check_load_model(dir, "brilliant.gltf", &s))
         return;
     cx_diag d = {0};
     optics_samples sm;
