@@ -63,8 +63,9 @@ typedef struct gpu_frame_desc {
     double extent[4];              /* x0, z0, x1, z1; otherwise fitted to the visible caustic
                                       and the shadow (gpu_extent.c) */
     /* Non-NULL: the frame is run in steps of about 50 ms (the same image, a round trip more
-     * per step), and this is called on the calling thread after each with the share of the
-     * draw commands done. For a progress bar on long frames; NULL: one submission. */
+     * per step, which raster_ms then includes), and this is called on the calling thread after
+     * each with the share of the draw commands done. For a progress bar on long frames; NULL:
+     * one submission. */
     void (*progress)(void *user, double done);
     void *progress_user;
 } gpu_frame_desc;
