@@ -369,7 +369,8 @@ const char *cli_trace_options_help(void)
                  "                       Fresnel averages\n"
                  "  --max-beams N        budget: at most N exit beams (default %ld), in\n"
                  "                       N x %ld bytes of results, which long paths fill\n"
-                 "                       first; what it cuts is counted and warned of\n",
+                 "                       first; what it cuts is counted and warned of (the\n"
+                 "                       default --min-flux is first raised to fit it)\n",
                  REPORT_AUTO_DEFAULT_TOLERANCE, TRACE_MAX_DEPTH, TRACE_DEFAULT_DEPTH,
                  TRACE_FACE_WEIGHT, TRACE_DEFAULT_MIN_FLUX, 100.0 * TRACE_AUTO_DIM_SHARE,
                  (long)TRACE_DEFAULT_MAX_BEAMS, TRACE_BYTES_PER_BEAM);
@@ -436,6 +437,12 @@ cx_status cli_trace_prepare(const cli_trace_opts *o, const scene *s, const optic
 void cli_warn_cutoff(const trace_stats *st)
 {
     double percent = st->incident_flux > 0.0 ? 100.0 / st->incident_flux : 0.0;
+    if (st->min_flux_raised)
+        diag_warn("at the default flux cut-off (%g) the beam budget (%ld beams) ran out before "
+                  "the last faces, which would have stayed dark: the cut-off was raised to %g%s "
+                  "(--max-beams raises the budget, --min-flux sets the cut-off)",
+                  TRACE_DEFAULT_MIN_FLUX, st->max_beams, st->min_flux,
+                  st->cut_by_budget > 0 ? ", where it still runs out" : "");
     if (st->cut_by_budget > 0)
         diag_warn("the beam budget (%ld beams, %.4g MB of results) ran out: %.3g %% of the "
                   "incident flux was cut off untraced (--max-beams raises it)",
@@ -469,6 +476,7 @@ void cli_json_trace_stats(json_writer *w, const cli_trace_opts *o, const optics_
     json_kv_number(w, "min_flux", st->min_flux);
     json_kv_bool(w, "min_flux_auto", o->min_flux_auto);
     json_kv_int(w, "min_flux_passes", st->min_flux_passes);
+    json_kv_bool(w, "min_flux_raised", st->min_flux_raised);
     json_kv_string(w, "polarization", o->polarization_off ? "off" : "on");
     json_kv_int(w, "cut_by_depth", st->cut_by_depth);
     json_kv_int(w, "cut_by_flux", st->cut_by_flux);

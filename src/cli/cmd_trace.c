@@ -84,6 +84,8 @@ static void print_summary(const trace_opts *o, const scene *s, const optics_samp
            o->trace.depth > 0 ? o->trace.depth : TRACE_DEFAULT_DEPTH, st->min_flux);
     if (o->trace.min_flux_auto)
         printf(" found in %d passes", st->min_flux_passes);
+    if (st->min_flux_raised)
+        printf(" raised to fit the budget in %d passes", st->min_flux_passes);
     printf(", polarization %s)\n", o->trace.polarization_off ? "off" : "on");
     printf("flux: incident %.9g = exit %.9g (plane %.9g) + absorbed %.9g + cut off %.9g\n",
            st->incident_flux, st->exit_flux, st->plane_flux, st->absorbed_flux, st->cutoff_flux);

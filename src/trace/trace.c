@@ -553,14 +553,27 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
         min_flux = start / lower;
     }
     /* A lowered cut-off that spent the budget: the one before it, which did not, is kept. */
+    bool raised = false;
     if (passes > 1 && r->stats.cut_by_budget > 0) {
         min_flux = start / (lower / 10.0);
         if (trace_pass(desc, r, min_flux, passes, d) != CX_OK)
             return d->status;
         passes++;
+    } else if (desc->min_flux == 0.0 && r->stats.cut_by_budget > 0) {
+        /* The default spent the budget: the faces traced last would lose all their light, and
+         * part of the caustic with it. Raised, the cut-off dims the whole caster evenly. A
+         * cut-off the caller chose is kept as it is. */
+        for (int k = 0; k < TRACE_FIT_RAISES && r->stats.cut_by_budget > 0; k++) {
+            min_flux *= TRACE_FIT_FACTOR;
+            if (trace_pass(desc, r, min_flux, passes, d) != CX_OK)
+                return d->status;
+            passes++;
+            raised = true;
+        }
     }
     r->stats.min_flux = min_flux > 0.0 ? min_flux : 0.0;
     r->stats.min_flux_passes = passes;
+    r->stats.min_flux_raised = raised;
     if (trace_build_batches(r, r->scratch->labels, d) != CX_OK)
         return d->status;
     r->stats.batches = r->batch_count;

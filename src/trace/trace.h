@@ -41,6 +41,10 @@
  * cut-off it tries. */
 #define TRACE_AUTO_DIM_SHARE 1e-3
 #define TRACE_AUTO_MIN_FLUX 1e-12
+/* The default cut-off whose pass spends the beam budget is raised by this factor (√10), at
+ * most TRACE_FIT_RAISES times, until the beams fit (trace_run). */
+#define TRACE_FIT_FACTOR 3.1622776601683795
+#define TRACE_FIT_RAISES 4
 #define TRACE_DEFAULT_MAX_BEAMS 1000000L /* with TRACE_BYTES_PER_BEAM: 1 GB of results at most */
 /* The memory a budget of one beam allows the kept results (trace_desc.max_beams): beams with
  * long paths or many-sided polygons take more of it than others. */
@@ -71,9 +75,10 @@ typedef struct trace_desc {
                                       (deep paths take more than a shallow one's share);
                                       what would come after is cut off (the tracer is
                                       depth first, so a spent budget cuts later faces and
-                                      samples). The default is TRACE_DEFAULT_MAX_BEAMS,
-                                      lowered to what a quarter of the physical memory
-                                      holds */
+                                      samples; at the default min_flux the cut-off is
+                                      raised instead, see TRACE_FIT_FACTOR). The default
+                                      is TRACE_DEFAULT_MAX_BEAMS, lowered to what a quarter
+                                      of the physical memory holds */
     bool plane_only;               /* true: exit beams that miss the plane are counted (in
                                       exit_flux and missed_plane) but not kept, nor batched:
                                       all a render needs */
@@ -150,6 +155,7 @@ typedef struct trace_stats {
     double depth_flux, dim_flux, sliver_flux;
     double min_flux;     /* the cut-off the result was traced with (0: none) */
     int min_flux_passes; /* the passes that took (more than 1 with min_flux_auto) */
+    bool min_flux_raised; /* the default cut-off spent the budget and was raised to min_flux */
     long max_beams;        /* the budget the run had (the default is derived from memory) */
     long max_bytes;        /* the memory that budget allows (max_beams × TRACE_BYTES_PER_BEAM) */
 } trace_stats;

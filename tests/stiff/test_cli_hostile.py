@@ -69,6 +69,15 @@ if rc == 0:
     check(s["beams"] == 7 and s["cut_by_budget"] > 0, f"budget not counted: {s}")
     check(abs(balance) <= 1e-12 * s["entering_flux"], f"balance {balance}")
     check(s["cutoff_flux"] > 0.5 * s["entering_flux"], "the budget's flux is not in cutoff_flux")
+    # the default cut-off was raised four times by √10 first, and says so
+    check(s["min_flux_raised"] and abs(s["min_flux"] / 3e-4 - 1) < 1e-12 and
+          s["min_flux_passes"] == 5, f"default cut-off not raised: {s}")
+    check("raised to 0.0003, where it still runs out" in err, f"no warning of the raise: {err}")
+# A cut-off given is kept as it is.
+rc, out, err = run("trace", os.path.join(models, "brilliant.gltf"), "--max-beams", "7",
+                   "--min-flux", "3e-6", "--json")
+check(rc == 0 and not json.loads(out)["min_flux_raised"] and "raised" not in err,
+      f"--min-flux 3e-6 --max-beams 7: exit {rc}, {err}")
 
 # Truncations and mutations of every model through the program.
 rng = random.Random(7)

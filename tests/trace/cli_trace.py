@@ -120,7 +120,7 @@ for args in (["--depth", "0"], ["--depth", "x"], ["--wavelengths", "0"], ["--min
 p = run("--help")
 check(p.returncode == 0 and "--lambdas" in p.stdout and "--beams" in p.stdout, "--help lists the options")
 # the last of the tracer's options and the scene's: the help text is whole
-check("--min-flux auto" in p.stdout and "what it cuts is counted and warned of\n" in p.stdout and
+check("--min-flux auto" in p.stdout and "default --min-flux is first raised to fit it)\n" in p.stdout and
       "--dispersion" in p.stdout, "--help lists every tracer option, whole")
 p = subprocess.run([exe, "bench", "trace", "--help"], capture_output=True, text=True)
 check(p.returncode == 0 and "--runs" in p.stdout, "bench trace --help")

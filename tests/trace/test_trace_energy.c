@@ -381,9 +381,11 @@ static void threads_match(void)
               close_flux(a->plane_flux, b->plane_flux, e) &&
               close_flux(a->cutoff_flux, b->cutoff_flux, e) && b->energy_error <= 1e-13);
     }
-    /* a budget the workers spend: the run is redone in order, so it cuts as on one thread */
+    /* a budget the workers spend: the run is redone in order, so it cuts as on one thread (at
+     * a cut-off given, which is not raised to fit the budget as the default is) */
     desc.threads = 1;
     desc.max_beams = one.beam_count / 2;
+    desc.min_flux = TRACE_DEFAULT_MIN_FLUX;
     CHECK(trace_run(&desc, &one, &d) == CX_OK);
     desc.threads = 3;
     CHECK(trace_run(&desc, &many, &d) == CX_OK);
@@ -561,6 +563,57 @@ static void cutoff_auto(const char *dir)
     scene_free(&s);
 }
 
+/* How many of the entry faces that send light out in `all` send some out in r too. */
+static int faces_kept(const trace_result *all, const trace_result *r, int *lit)
+{
+    bool seen[256] = {false}, kept[256] = {false};
+    for (int i = 0; i < all->beam_count; i++)
+        seen[all->events[all->beams[i].event_first].face & 255] = true;
+    for (int i = 0; i < r->beam_count; i++)
+        kept[r->events[r->beams[i].event_first].face & 255] = true;
+    int n = 0;
+    *lit = 0;
+    for (int f = 0; f < 256; f++)
+        *lit += seen[f], n += seen[f] && kept[f];
+    return n;
+}
+
+/* The default cut-off whose pass spends the budget is raised until the beams fit, so that no
+ * face is left dark; a cut-off the caller gives is kept, and the budget cuts the faces traced
+ * last. On the brilliant, with a budget of three quarters of its default beams. */
+static void cutoff_fit(const char *dir)
+{
+    scene s;
+    if (!check_load_model(dir, "brilliant.gltf", &s))
+        return;
+    cx_diag d = {0};
+    optics_samples sm;
+    CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = 3}, &d) == CX_OK);
+    trace_desc desc = {.scene = &s, .samples = &sm};
+    trace_result plain = {0}, fitted = {0}, given = {0};
+    CHECK(trace_run(&desc, &plain, &d) == CX_OK && !plain.stats.min_flux_raised);
+    desc.max_beams = plain.beam_count * 3 / 4;
+    CHECK(trace_run(&desc, &fitted, &d) == CX_OK);
+    const trace_stats *st = &fitted.stats;
+    CHECK(st->min_flux_raised && st->cut_by_budget == 0 && st->min_flux_passes == 2);
+    CHECK_REL(st->min_flux, TRACE_DEFAULT_MIN_FLUX * TRACE_FIT_FACTOR, 1e-15);
+    CHECK(fitted.beam_count <= desc.max_beams && st->energy_error <= 1e-12);
+    desc.min_flux = TRACE_DEFAULT_MIN_FLUX;
+    CHECK(trace_run(&desc, &given, &d) == CX_OK);
+    CHECK(!given.stats.min_flux_raised && given.stats.cut_by_budget > 0 &&
+          given.beam_count == desc.max_beams);
+    int lit, fit = faces_kept(&plain, &fitted, &lit), cut = faces_kept(&plain, &given, &lit);
+    printf("budget of %ld beams: the default raised to %g keeps light from %d of %d faces, "
+           "%g cut by the budget from %d\n",
+           desc.max_beams, st->min_flux, fit, lit, TRACE_DEFAULT_MIN_FLUX, cut);
+    CHECK(fit == lit && cut < lit);
+    trace_result_free(&plain);
+    trace_result_free(&fitted);
+    trace_result_free(&given);
+    optics_samples_deinit(&sm);
+    scene_free(&s);
+}
+
 /* Deep paths take more than a beam's share of the budget's memory: the bytes bind before the
  * beam count, the kept results stay within them (past them by the last beam's at most: far
  * less than 16 kB here), the energy balance closes, and on threads the run is cut as on one. */
@@ -607,6 +660,7 @@ int main(int argc, char **argv)
         models(argv[1]);
         cutoff_per_sample(argv[1]);
         cutoff_auto(argv[1]);
+        cutoff_fit(argv[1]);
     }
     return check_finish();
 }
