@@ -530,18 +530,37 @@ static void cutoff_per_sample(const char *dir)
     scene_free(&s);
 }
 
+/* The brilliant under its own light at N = 3, for the cut-off checks below. */
+typedef struct brilliant3 {
+    scene s;
+    optics_samples sm;
+} brilliant3;
+
+static bool brilliant3_load(const char *dir, brilliant3 *b)
+{
+    if (!check_load_model(dir, "brilliant.gltf", &b->s))
+        return false;
+    cx_diag d = {0};
+    CHECK(optics_samples_init(&b->sm, &(optics_samples_desc){.count = 3}, &d) == CX_OK);
+    return true;
+}
+
+static void brilliant3_free(brilliant3 *b)
+{
+    optics_samples_deinit(&b->sm);
+    scene_free(&b->s);
+}
+
 /* min_flux_auto lowers the cut-off tenfold until it takes at most TRACE_AUTO_DIM_SHARE of the
  * incident flux: on the brilliant the default's 0.36 % takes a second pass at 3e-7. Where the
  * lower cut-off would spend the budget, the run keeps the one before. */
 static void cutoff_auto(const char *dir)
 {
-    scene s;
-    if (!check_load_model(dir, "brilliant.gltf", &s))
+    brilliant3 b;
+    if (!brilliant3_load(dir, &b))
         return;
     cx_diag d = {0};
-    optics_samples sm;
-    CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = 3}, &d) == CX_OK);
-    trace_desc desc = {.scene = &s, .samples = &sm};
+    trace_desc desc = {.scene = &b.s, .samples = &b.sm};
     trace_result plain = {0}, automatic = {0};
     CHECK(trace_run(&desc, &plain, &d) == CX_OK);
     const trace_stats *p = &plain.stats, *a = &automatic.stats;
@@ -559,8 +578,7 @@ static void cutoff_auto(const char *dir)
           a->cut_by_budget == 0 && automatic.beam_count == plain.beam_count);
     trace_result_free(&plain);
     trace_result_free(&automatic);
-    optics_samples_deinit(&sm);
-    scene_free(&s);
+    brilliant3_free(&b);
 }
 
 /* How many of the entry faces that send light out in `all` send some out in r too. */
@@ -583,13 +601,11 @@ static int faces_kept(const trace_result *all, const trace_result *r, int *lit)
  * last. On the brilliant, with a budget of three quarters of its default beams. */
 static void cutoff_fit(const char *dir)
 {
-    scene s;
-    if (!check_load_model(dir, "brilliant.gltf", &s))
+    brilliant3 b;
+    if (!brilliant3_load(dir, &b))
         return;
     cx_diag d = {0};
-    optics_samples sm;
-    CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = 3}, &d) == CX_OK);
-    trace_desc desc = {.scene = &s, .samples = &sm};
+    trace_desc desc = {.scene = &b.s, .samples = &b.sm};
     trace_result plain = {0}, fitted = {0}, given = {0};
     CHECK(trace_run(&desc, &plain, &d) == CX_OK && !plain.stats.min_flux_raised);
     desc.max_beams = plain.beam_count * 3 / 4;
@@ -610,8 +626,7 @@ static void cutoff_fit(const char *dir)
     trace_result_free(&plain);
     trace_result_free(&fitted);
     trace_result_free(&given);
-    optics_samples_deinit(&sm);
-    scene_free(&s);
+    brilliant3_free(&b);
 }
 
 /* Deep paths take more than a beam's share of the budget's memory: the bytes bind before the
