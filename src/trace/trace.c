@@ -563,12 +563,12 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
         /* The default spent the budget: the faces traced last would lose all their light, and
          * part of the caustic with it. Raised, the cut-off dims the whole caster evenly. A
          * cut-off the caller chose is kept as it is. */
+        raised = true;
         for (int k = 0; k < TRACE_FIT_RAISES && r->stats.cut_by_budget > 0; k++) {
             min_flux *= TRACE_FIT_FACTOR;
             if (trace_pass(desc, r, min_flux, passes, d) != CX_OK)
                 return d->status;
             passes++;
-            raised = true;
         }
     }
     r->stats.min_flux = min_flux > 0.0 ? min_flux : 0.0;

@@ -193,21 +193,42 @@ static long max_rss_kb(void)
  * slower). */
 static void million_triangles(void);
 
+/* A glass UV sphere (n = 1.5, no dispersion) of unit radius, under the light (0.3, −1, 0.2),
+ * with the plane at y = −2. */
+typedef struct glass_sphere {
+    vec3 *pos;
+    int *idx;
+    scene_polyhedron p;
+    fixture f;
+    optics_ior_model m;
+} glass_sphere;
+
+static void glass_sphere_init(glass_sphere *g, int bands, int sectors)
+{
+    int tris = uv_sphere(bands, sectors, &g->pos, &g->idx), nv = (bands - 1) * sectors + 2;
+    cx_diag d = {0};
+    CHECK(scene_polyhedron_build(&g->p, g->pos, nv, g->idx, tris, "uv sphere", &d) == CX_OK);
+    CHECK(g->p.closed && g->p.convex);
+    fixture_init(&g->f, &g->p, 1.5, vec3_make(0.3, -1, 0.2), vec3_make(0, 1, 0), -2.0);
+    g->m = optics_make_khr_ior(1.5, 0.0);
+}
+
+static void glass_sphere_free(glass_sphere *g)
+{
+    fixture_free(&g->f);
+    scene_polyhedron_free(&g->p);
+    free(g->pos);
+    free(g->idx);
+}
+
 /* A 60 × 120 sphere (7000 faces, found by walking) traced whole: the walk's seeds let the
  * flood fill cover every beam (no fallback scans, nothing uncovered). */
 static void walked_sphere(void)
 {
-    vec3 *pos;
-    int *idx;
-    int tris = uv_sphere(60, 120, &pos, &idx), nv = 59 * 120 + 2;
-    scene_polyhedron p;
-    cx_diag d = {0};
-    CHECK(scene_polyhedron_build(&p, pos, nv, idx, tris, "uv sphere", &d) == CX_OK);
-    CHECK(p.closed && p.convex && p.face_count > 256);
-    fixture f;
-    fixture_init(&f, &p, 1.5, vec3_make(0.3, -1, 0.2), vec3_make(0, 1, 0), -2.0);
-    optics_ior_model m = optics_make_khr_ior(1.5, 0.0);
-    trace_desc desc = {.scene = &f.scene, .samples = &f.samples, .ior = &m, .depth = 3};
+    glass_sphere g;
+    glass_sphere_init(&g, 60, 120);
+    CHECK(g.p.face_count > 256);
+    trace_desc desc = {.scene = &g.f.scene, .samples = &g.f.samples, .ior = &g.m, .depth = 3};
     trace_result r = {0};
     double t0 = stiff_now();
     CHECK(stiff_trace(&desc, &r, "walked sphere"));
@@ -215,13 +236,10 @@ static void walked_sphere(void)
     CHECK(r.stats.uncovered_flux <= 1e-9 * r.stats.incident_flux);
     printf("sphere of %d faces: %d beams, %ld fallbacks, uncovered %.2g, energy error %.2g, "
            "%.2f s\n",
-           p.face_count, r.beam_count, r.stats.flood_fallbacks,
+           g.p.face_count, r.beam_count, r.stats.flood_fallbacks,
            r.stats.uncovered_flux / r.stats.incident_flux, r.stats.energy_error, stiff_now() - t0);
     trace_result_free(&r);
-    fixture_free(&f);
-    scene_polyhedron_free(&p);
-    free(pos);
-    free(idx);
+    glass_sphere_free(&g);
 }
 
 /* The light of a glass sphere does not depend on how finely it is tessellated, once it is
@@ -231,16 +249,9 @@ static void walked_sphere(void)
  * their first face on: 15 % of its flux, and 6 % less reached the plane. */
 static double sphere_plane_share(int bands, int sectors)
 {
-    vec3 *pos;
-    int *idx;
-    int tris = uv_sphere(bands, sectors, &pos, &idx), nv = (bands - 1) * sectors + 2;
-    scene_polyhedron p;
-    cx_diag d = {0};
-    CHECK(scene_polyhedron_build(&p, pos, nv, idx, tris, "uv sphere", &d) == CX_OK);
-    fixture f;
-    fixture_init(&f, &p, 1.5, vec3_make(0.3, -1, 0.2), vec3_make(0, 1, 0), -2.0);
-    optics_ior_model m = optics_make_khr_ior(1.5, 0.0);
-    trace_desc desc = {.scene = &f.scene, .samples = &f.samples, .ior = &m};
+    glass_sphere g;
+    glass_sphere_init(&g, bands, sectors);
+    trace_desc desc = {.scene = &g.f.scene, .samples = &g.f.samples, .ior = &g.m};
     trace_result r = {0};
     CHECK(stiff_trace(&desc, &r, "tessellated sphere"));
     const trace_stats *st = &r.stats;
@@ -248,12 +259,9 @@ static double sphere_plane_share(int bands, int sectors)
     CHECK(st->dim_flux <= 0.06 * st->incident_flux && st->cut_by_budget == 0);
     printf("sphere of %d faces: %d beams, plane flux %.4f and flux cut-off %.4f of the "
            "incident\n",
-           p.face_count, r.beam_count, share, st->dim_flux / st->incident_flux);
+           g.p.face_count, r.beam_count, share, st->dim_flux / st->incident_flux);
     trace_result_free(&r);
-    fixture_free(&f);
-    scene_polyhedron_free(&p);
-    free(pos);
-    free(idx);
+    glass_sphere_free(&g);
     return share;
 }
 
@@ -305,7 +313,8 @@ static void million_triangles(void)
            r.stats.cutoff_flux / r.stats.incident_flux, r.stats.budget_flux / r.stats.incident_flux,
            r.stats.flood_fallbacks, r.stats.energy_error, max_rss_kb() / 1024);
     /* Traced whole, each face's refracted beam cut up by the far side (a cut-off of 1e-4 keeps
-     * its beams over 30 % of the face's flux: the default keeps a million beams, the budget):
+     * its beams over 30 % of the face's flux; at the default the budget would bind, and the
+     * cut-off be raised pass by pass to fit it):
      * the walks start next to where they end (a cube map of exit faces), and a beam whose
      * flood fill met a piece too thin to keep is flooded again across every edge, not clipped
      * by all 433 394 faces (each took a minute here). */
