@@ -222,7 +222,8 @@ typedef struct trace_scratch {
     int merged_capacity;
     int32_t *match;
     int match_capacity;
-    /* the parallel run (trace_parallel.c): one result per worker thread, kept between runs */
+    /* the parallel run (trace_parallel.c): a result per worker thread after the first (which
+     * traces into the run's own), kept between runs */
     trace_worker_result *workers;
     int worker_count;
 } trace_scratch;
@@ -287,14 +288,15 @@ void trace_reset_result(trace_result *r);
 
 /* ---- the parallel run (trace_parallel.c) ------------------------------------------------ */
 
-/* Traces every caster's (sample, face) pairs on `threads` workers (one included), each
- * taking the next face not yet taken with all its samples, and gathers their beams into tr's
- * result (before trace_build_batches puts them in order), their sums and counts into tr.
- * False when the run must be redone on one thread, pair by pair in order (caster, face,
- * sample): one of several workers spent its share of the budget, whose cut depends on the
- * order of the whole run (tr's result then holds the first worker's storage for the redo,
- * partly filled; tr->status says whether memory ran out). A lone worker takes the pairs in
- * that order: its result is the run's, budget spent or not. */
+/* Traces every caster's (sample, face) pairs on `threads` workers (the calling thread the
+ * first), each taking the next face not yet taken with all its samples, and gathers their
+ * beams into tr's result, which the first worker traces into (before trace_build_batches puts
+ * them in order), their sums and counts into tr. False when the run must be redone on one
+ * thread, pair by pair in order (caster, face, sample): one of several workers spent its
+ * share of the budget, whose cut depends on the order of the whole run (tr's result then
+ * holds the first worker's beams, to be emptied for the redo; tr->status says whether memory
+ * ran out). A lone worker takes the pairs in that order: its result is the run's, budget
+ * spent or not. */
 bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e);
 
 #endif

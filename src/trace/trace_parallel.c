@@ -1,10 +1,11 @@
 /* The parallel run, on one thread too: the casters' faces go to worker threads one at a time,
  * each to the first worker free (an atomic counter), which traces the face's (caster, sample,
- * face) pairs in sample order; each worker has a result and scratch of its own. The first
- * worker's result is then taken whole and the others' beams appended to it, in whatever order
- * they were traced: trace_build_batches sorts the beams by caster, path and sample, which no
- * two beams share, so the beams, paths and batches are the same on any number of threads,
- * whichever worker traced what. Taking faces as they come keeps every worker busy to the end,
+ * face) pairs in sample order. The first worker, the calling thread, traces into the run's own
+ * result and scratch; each other worker has a result and scratch of its own (kept in the run's
+ * scratch between runs), whose beams are appended to the run's, in whatever order they were
+ * traced: trace_build_batches sorts the beams by caster, path and sample, which no two beams
+ * share, so the beams, paths and batches are the same on any number of threads, whichever
+ * worker traced what. Taking faces as they come keeps every worker busy to the end,
  * also when other work (a CPU device's rendering, a display server) takes a core for part of
  * the run. On casters of many faces the workers take runs of faces: one atomic step per face,
  * on a counter the cores pass back and forth, would cost more than the faces' few beams. */
@@ -64,14 +65,16 @@ static void *work(void *arg)
     }
 }
 
-/* A worker's tracer: tr's settings with a share of its budget, its own result. Together the
- * workers then keep no more memory than one thread would; one of several that spends its
- * share has the run redone in order (trace_parallel). */
+/* A worker's tracer: tr's settings with a share of its budget, and result r: the run's own
+ * (tr's, for the first worker) or the worker's. Together the workers then keep no more memory
+ * than one thread would; one of several that spends its share has the run redone in order
+ * (trace_parallel). */
 static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int threads)
 {
     if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
         return false;
-    trace_reset_result(r);
+    if (r != tr->r) /* the run's own was emptied by trace_pass */
+        trace_reset_result(r);
     trace_scratch *s = r->scratch;
     if (!trace_grow((void **)&s->path, &s->path_capacity, tr->depth + 2L, sizeof *s->path))
         return false;
@@ -91,6 +94,8 @@ static void add_sum(trace_sum *to, const trace_sum *from)
     trace_sum_add(to, from->comp);
 }
 
+/* Adds a worker's energy sums to tr's, and its counts unless it counted into tr's stats (the
+ * first worker, tracing into the run's result). */
 static void add_counts(trace_tracer *tr, const trace_tracer *w)
 {
     add_sum(&tr->incident, &w->incident);
@@ -98,6 +103,8 @@ static void add_counts(trace_tracer *tr, const trace_tracer *w)
     add_sum(&tr->on_plane, &w->on_plane);
     add_sum(&tr->absorbed, &w->absorbed);
     add_sum(&tr->cutoff, &w->cutoff);
+    if (w->st == tr->st)
+        return;
     trace_stats *a = tr->st;
     const trace_stats *b = w->st;
     a->cut_by_depth += b->cut_by_depth;
@@ -145,54 +152,32 @@ static bool append_beams(trace_tracer *tr, const trace_result *from)
     return true;
 }
 
-#define SWAP(type, a, b)                                                                           \
-    do {                                                                                           \
-        type swap_tmp = (a);                                                                       \
-        (a) = (b);                                                                                 \
-        (b) = swap_tmp;                                                                            \
-    } while (0)
-
-/* The first worker's result becomes tr's, which hands its storage to the worker for the next
- * run: nothing is copied. Its beams stay in the order the worker traced them (face by face,
- * sample by sample within a face) until trace_build_batches sorts them by what they are. */
-static void take_result(trace_tracer *tr, trace_result *from)
-{
-    trace_result *r = tr->r;
-    SWAP(trace_beam *, r->beams, from->beams);
-    SWAP(int, r->beam_count, from->beam_count);
-    SWAP(int, r->beam_capacity, from->beam_capacity);
-    SWAP(vec3 *, r->vertices, from->vertices);
-    SWAP(int, r->vertex_count, from->vertex_count);
-    SWAP(int, r->vertex_capacity, from->vertex_capacity);
-    SWAP(trace_event *, r->events, from->events);
-    SWAP(int, r->event_count, from->event_count);
-    SWAP(int, r->event_capacity, from->event_capacity);
-    SWAP(int32_t *, tr->s->labels, from->scratch->labels);
-    SWAP(int, tr->s->label_capacity, from->scratch->label_capacity);
-}
-
-/* The workers' results into tr's: the first one's taken whole, the others' beams appended. */
+/* The other workers' beams appended to the run's result, which the first worker traced into,
+ * and every worker's sums and counts into tr's. The beams stay in the order the workers traced
+ * them (face by face, sample by sample within a face) until trace_build_batches sorts them by
+ * what they are. */
 static void merge(trace_tracer *tr, const worker *w, int threads)
 {
-    take_result(tr, w[0].tr.r);
     for (int k = 1; k < threads && tr->status == CX_OK; k++)
         append_beams(tr, w[k].tr.r);
     for (int k = 0; k < threads; k++)
         add_counts(tr, &w[k].tr);
 }
 
+/* The results of the workers after the first: s->workers[0 .. threads − 2]. */
 static bool reserve_workers(trace_scratch *s, int threads)
 {
-    if (s->worker_count >= threads)
+    int others = threads - 1;
+    if (s->worker_count >= others)
         return true;
-    trace_worker_result *more = aligned_alloc(TRACE_CACHE_LINE, sizeof *more * (size_t)threads);
+    trace_worker_result *more = aligned_alloc(TRACE_CACHE_LINE, sizeof *more * (size_t)others);
     if (!more)
         return false;
-    for (int k = 0; k < threads; k++)
+    for (int k = 0; k < others; k++)
         more[k] = k < s->worker_count ? s->workers[k] : (trace_worker_result){0};
     free(s->workers);
     s->workers = more;
-    s->worker_count = threads;
+    s->worker_count = others;
     return true;
 }
 
@@ -239,7 +224,8 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
     }
     for (int k = 0; k < threads; k++) {
         w[k].light = light, w[k].e = e, w[k].queue = &q, w[k].reports = k == 0;
-        if (!prepare(tr, &w[k], &tr->s->workers[k].r, threads)) {
+        trace_result *r = k == 0 ? tr->r : &tr->s->workers[k - 1].r;
+        if (!prepare(tr, &w[k], r, threads)) {
             free(q.caster_face_first);
             return trace_out_of_memory(tr);
         }
@@ -262,8 +248,6 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
               (threads == 1 || (whole && beams < tr->max_beams && bytes < tr->max_bytes));
     if (ok)
         merge(tr, w, threads);
-    else
-        take_result(tr, w[0].tr.r); /* the redo fills the storage the first worker grew */
     free(q.caster_face_first);
     return ok && tr->status == CX_OK;
 }
