@@ -20,16 +20,19 @@ static void print_help(void)
            "20 wavelength samples at depth 8 and 16, and prints a table: beams, batches, the\n"
            "median trace time over the runs and beams per second; then the median time of the\n"
            "same trace keeping only the beams that reach the plane, as render and view do, on\n"
-           "one core and on all of them (render and view trace on all).\n\n"
+           "one core and on all of them (render and view trace on all). A second table trades\n"
+           "error against time: N = 3, depth 8, one core, at flux cut-offs (--min-flux) around\n"
+           "the default, with the share of the incident flux each leaves out.\n\n"
            "  --runs N             timed runs per case, 1..1000 (default 21)\n"
            "%s",
            cli_scene_options_help());
 }
 
-/* Median trace_ms over `runs` runs reusing one result, as the viewer does. */
+/* Median trace_ms over `runs` runs reusing one result, as the viewer does; min_flux 0 is the
+ * default cut-off. */
 static cx_status time_case(const scene *s, const optics_ior_model *iors, int count, int depth,
-                           bool plane_only, int threads, int runs, trace_result *r,
-                           double *median_ms, cx_diag *d)
+                           double min_flux, bool plane_only, int threads, int runs,
+                           trace_result *r, double *median_ms, cx_diag *d)
 {
     optics_samples sm;
     int traced = trace_needs_dispersion(s, iors) ? count : 1;
@@ -40,6 +43,7 @@ static cx_status time_case(const scene *s, const optics_ior_model *iors, int cou
                        .samples = &sm,
                        .ior = iors,
                        .depth = depth,
+                       .min_flux = min_flux,
                        .plane_only = plane_only,
                        .threads = threads};
     cx_status st = ms ? CX_OK : diag_fail(d, CX_RUNTIME, "out of memory");
@@ -75,16 +79,47 @@ static cx_status run_table(const cli_scene_opts *o, const scene *s, int runs, cx
     for (int i = 0; i < 4 && st == CX_OK; i++) {
         double ms = 0.0, plane_ms = 0.0, cores_ms = 0.0;
         int n = counts[i / 2], depth = depths[i % 2];
-        st = time_case(s, iors, n, depth, false, 1, runs, &r, &ms, d);
+        st = time_case(s, iors, n, depth, 0.0, false, 1, runs, &r, &ms, d);
         trace_stats all = r.stats;
         if (st == CX_OK)
-            st = time_case(s, iors, n, depth, true, 1, runs, &r, &plane_ms, d);
+            st = time_case(s, iors, n, depth, 0.0, true, 1, runs, &r, &plane_ms, d);
         if (st == CX_OK)
-            st = time_case(s, iors, n, depth, true, cores, runs, &r, &cores_ms, d);
+            st = time_case(s, iors, n, depth, 0.0, true, cores, runs, &r, &cores_ms, d);
         if (st == CX_OK)
             printf("| %7d | %6d | %5d | %8ld | %7ld | %9.3f | %9.3g | %13.3f | %23.3f |\n", n,
                    all.traced_samples, depth, all.beams, all.batches, ms,
                    ms > 0.0 ? (double)all.beams / (ms * 1e-3) : 0.0, plane_ms, cores_ms);
+    }
+    trace_result_free(&r);
+    free(iors);
+    return st;
+}
+
+/* The flux cut-off's trade: for N = 3 at depth 8 on one core, each cut-off's median time, the
+ * flux it leaves out (dim_flux; the depth's cut comes on top) and the plane flux, as shares of
+ * the incident flux. */
+static cx_status run_cutoff_table(const cli_scene_opts *o, const scene *s, int runs, cx_diag *d)
+{
+    optics_ior_model *iors;
+    if (cli_caster_iors(o, s, &iors, d) != CX_OK)
+        return d->status;
+    printf("\nflux cut-off against time: N = 3, depth 8, one core (default --min-flux %g)\n\n",
+           TRACE_DEFAULT_MIN_FLUX);
+    printf("| --min-flux |    beams | cut off by it, of incident | plane flux, of incident | "
+           "median ms |\n");
+    printf("|-----------:|---------:|---------------------------:|------------------------:|"
+           "----------:|\n");
+    const double cutoffs[] = {1e-6, TRACE_DEFAULT_MIN_FLUX, 1e-5, 3e-5, 1e-4};
+    trace_result r = {0};
+    cx_status st = CX_OK;
+    for (size_t i = 0; i < sizeof cutoffs / sizeof cutoffs[0] && st == CX_OK; i++) {
+        double ms = 0.0;
+        st = time_case(s, iors, 3, 8, cutoffs[i], false, 1, runs, &r, &ms, d);
+        const trace_stats *t = &r.stats;
+        double in = t->incident_flux > 0.0 ? t->incident_flux : 1.0;
+        if (st == CX_OK)
+            printf("| %10.0e | %8ld | %25.4f%% | %22.4f%% | %9.3f |\n", cutoffs[i], t->beams,
+                   100.0 * t->dim_flux / in, 100.0 * t->plane_flux / in, ms);
     }
     trace_result_free(&r);
     free(iors);
@@ -119,7 +154,8 @@ int cli_bench_trace(int argc, char **argv)
     scene s;
     if (cli_load_scene(&o, &s, &d) != CX_OK)
         goto fail;
-    run_table(&o, &s, (int)runs, &d);
+    if (run_table(&o, &s, (int)runs, &d) == CX_OK)
+        run_cutoff_table(&o, &s, (int)runs, &d);
     scene_free(&s);
     if (d.status == CX_OK)
         return 0;

@@ -125,5 +125,27 @@ check("--min-flux auto" in p.stdout and "default --min-flux is first raised to f
 p = subprocess.run([exe, "bench", "trace", "--help"], capture_output=True, text=True)
 check(p.returncode == 0 and "--runs" in p.stdout, "bench trace --help")
 
+# bench trace's cut-off table (its times are not checked): a higher cut-off keeps fewer beams,
+# leaves out more and brings less to the plane; its default row is what trace --json gives
+prism = os.path.join(models, "prism.gltf")
+p = subprocess.run([exe, "bench", "trace", prism, "--runs", "1"], capture_output=True, text=True,
+                   timeout=300)
+check(p.returncode == 0, f"bench trace prism exits 0 (got {p.returncode}: {p.stderr.strip()})")
+rows = []
+for line in p.stdout.split("flux cut-off against time")[-1].splitlines():
+    cells = [c.strip().rstrip("%") for c in line.strip().strip("|").split("|")]
+    if len(cells) == 5 and cells[0][:1].isdigit():
+        rows.append([float(c) for c in cells])
+check(len(rows) == 5, f"bench trace prints 5 cut-off rows (got {len(rows)})")
+if len(rows) == 5:
+    check(all(a[0] < b[0] and a[1] >= b[1] and a[2] <= b[2] and a[3] >= b[3]
+              for a, b in zip(rows, rows[1:])), f"cut-off rows trade beams for flux: {rows}")
+    d = trace_json(prism)
+    default = [r for r in rows if r[0] == 3e-6]
+    if d and default:
+        check(default[0][1] == d["beams"], f"the default row has trace --json's {d['beams']} beams")
+        check(abs(default[0][2] - 100 * d["dim_flux"] / d["incident_flux"]) <= 1e-4,
+              "the default row's share is trace --json's dim_flux")
+
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)
