@@ -139,7 +139,8 @@ void cli_progress_restart(cli_progress *p, const char *what);
 void cli_progress_end(cli_progress *p);
 
 /* The progress of a trace (trace_desc.progress): a bar named "trace", renamed for each pass
- * of --min-flux auto after the first. End it with cli_progress_end(&b->bar). */
+ * of --min-flux auto after the first and for the batching. End it with
+ * cli_progress_end(&b->bar). */
 typedef struct cli_trace_bar {
     cli_progress bar;
     char label[64];

@@ -44,13 +44,17 @@ void cli_progress_restart(cli_progress *p, const char *what)
 }
 
 /* A trace's passes as a bar: "trace" for a single one, with the pass and its cut-off when
- * --min-flux auto runs several. */
+ * --min-flux auto runs several; then the batching of the beams. */
 static void trace_progress(void *user, int pass, double min_flux, double done)
 {
     cli_trace_bar *b = user;
     if (pass != b->pass) {
         b->pass = pass;
-        snprintf(b->label, sizeof b->label, "trace, pass %d at min-flux %g", pass + 1, min_flux);
+        if (pass == TRACE_PROGRESS_BATCHING)
+            snprintf(b->label, sizeof b->label, "trace, batching the beams");
+        else
+            snprintf(b->label, sizeof b->label, "trace, pass %d at min-flux %g", pass + 1,
+                     min_flux);
         cli_progress_restart(&b->bar, b->label);
     }
     cli_progress_update(&b->bar, done);

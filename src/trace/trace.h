@@ -50,6 +50,8 @@
  * long paths or many-sided polygons take more of it than others. */
 #define TRACE_BYTES_PER_BEAM 1024L
 #define TRACE_MAX_DEPTH 1000
+/* The pass trace_desc.progress is called with while the beams are batched. */
+#define TRACE_PROGRESS_BATCHING (-1)
 #define TRACE_MAX_THREADS 64
 
 typedef struct trace_desc {
@@ -89,7 +91,9 @@ typedef struct trace_desc {
                                       rounding */
     /* Called now and then on the calling thread while the beams are traced, with the pass
      * (0, or more with min_flux_auto), its cut-off, and the share of the casters' faces
-     * taken in it; NULL → not called. */
+     * taken in it; then while the kept beams are grouped into batches, with the pass
+     * TRACE_PROGRESS_BATCHING, the run's cut-off and the share of the beams batched; NULL →
+     * not called. */
     void (*progress)(void *user, int pass, double min_flux, double done);
     void *progress_user;
 } trace_desc;

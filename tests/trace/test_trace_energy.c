@@ -663,6 +663,61 @@ static void byte_budget(void)
     fixture_free_poly(&p);
 }
 
+/* What trace_desc.progress was told, in order. */
+typedef struct progress_log {
+    int calls, batch_calls, last_pass, highest_pass;
+    double last_done, batch_min_flux;
+    bool ordered; /* passes in order, the batching last, done in [0, 1] and rising in each */
+} progress_log;
+
+static void log_progress(void *user, int pass, double min_flux, double done)
+{
+    progress_log *g = user;
+    bool batching = pass == TRACE_PROGRESS_BATCHING;
+    bool in_order = g->calls == 0 ? pass == 0
+                    : batching    ? true
+                                  : g->last_pass != TRACE_PROGRESS_BATCHING && pass >= g->last_pass;
+    bool rising = g->calls == 0 || pass != g->last_pass || done >= g->last_done;
+    g->ordered = g->ordered && in_order && rising && done >= 0.0 && done <= 1.0;
+    if (batching) {
+        g->ordered = g->ordered && (g->batch_calls > 0 || done == 0.0) && done < 1.0;
+        g->batch_calls++;
+        g->batch_min_flux = min_flux;
+    } else if (pass > g->highest_pass) {
+        g->highest_pass = pass;
+    }
+    g->calls++;
+    g->last_pass = pass, g->last_done = done;
+}
+
+/* The progress of a run: each pass from 0 up, the share of faces rising, then the batching
+ * of the kept beams (87 015 at N = 20 on the brilliant with --min-flux auto, reported every
+ * 16 384 from 0). */
+static void progress_reported(const char *dir)
+{
+    scene s;
+    if (!check_load_model(dir, "brilliant.gltf", &s))
+        return;
+    cx_diag d = {0};
+    optics_samples sm;
+    CHECK(optics_samples_init(&sm, &(optics_samples_desc){.count = 20}, &d) == CX_OK);
+    progress_log g = {.ordered = true};
+    trace_desc desc = {.scene = &s, .samples = &sm, .min_flux_auto = true,
+                       .progress = log_progress, .progress_user = &g};
+    trace_result r = {0};
+    CHECK(trace_run(&desc, &r, &d) == CX_OK);
+    CHECK(g.ordered && g.last_pass == TRACE_PROGRESS_BATCHING);
+    CHECK(g.highest_pass == r.stats.min_flux_passes - 1 && r.stats.min_flux_passes > 1);
+    /* at 0 and at the first batch past each 16 384 · k < beams (a batch holds at most one
+     * beam per sample, so only the last batch can hide a k) */
+    int most = 1 + (r.beam_count - 1) / 16384, least = 1 + (r.beam_count - sm.count) / 16384;
+    CHECK(r.beam_count > 3 * 16384 && g.batch_calls >= least && g.batch_calls <= most);
+    CHECK(g.batch_min_flux == r.stats.min_flux);
+    trace_result_free(&r);
+    optics_samples_deinit(&sm);
+    scene_free(&s);
+}
+
 int main(int argc, char **argv)
 {
     shapes();
@@ -676,6 +731,7 @@ int main(int argc, char **argv)
         cutoff_per_sample(argv[1]);
         cutoff_auto(argv[1]);
         cutoff_fit(argv[1]);
+        progress_reported(argv[1]);
     }
     return check_finish();
 }
