@@ -307,8 +307,12 @@ static int choose_device(const vk_context_desc *desc, const vk_context *ctx,
     uint32_t family;
     if (desc->has_device_index) {
         if (desc->device_index < 0 || (uint32_t)desc->device_index >= count) {
-            diag_fail(d, CX_INPUT, "--device %d: there are %u Vulkan devices (0..%u)",
-                      desc->device_index, count, count - 1);
+            if (count == 1)
+                diag_fail(d, CX_INPUT, "--device %d: there is one Vulkan device, 0",
+                          desc->device_index);
+            else
+                diag_fail(d, CX_INPUT, "--device %d: there are %u Vulkan devices, 0 to %u",
+                          desc->device_index, count, count - 1);
             return -1;
         }
         if (!device_usable(ctx, pds[desc->device_index], &family)) {
