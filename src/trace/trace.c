@@ -574,7 +574,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     r->stats.min_flux = min_flux > 0.0 ? min_flux : 0.0;
     r->stats.min_flux_passes = passes;
     r->stats.min_flux_raised = raised;
-    if (trace_build_batches(r, r->scratch->labels, desc, r->stats.min_flux, d) != CX_OK)
+    if (trace_build_batches(r, r->scratch->labels, desc, d) != CX_OK)
         return d->status;
     r->stats.batches = r->batch_count;
     r->stats.trace_ms = ms_since(&t0);

@@ -541,25 +541,25 @@ static bool sort_into_groups(batcher *bt)
 /* Beams batched between two calls of desc->progress. */
 #define BATCH_REPORT_BEAMS 16384
 
-static void batch_report(const trace_desc *desc, double min_flux, int done, int beams)
+static void batch_report(const trace_desc *desc, const trace_result *r, int done)
 {
     if (desc->progress)
-        desc->progress(desc->progress_user, TRACE_PROGRESS_BATCHING, min_flux,
-                       (double)done / (double)beams);
+        desc->progress(desc->progress_user, TRACE_PROGRESS_BATCHING, r->stats.min_flux,
+                       (double)done / (double)r->beam_count);
 }
 
 cx_status trace_build_batches(trace_result *r, const int32_t *labels, const trace_desc *desc,
-                              double min_flux, cx_diag *d)
+                              cx_diag *d)
 {
     batcher bt = {.r = r, .s = r->scratch, .labels = labels};
     if (r->beam_count == 0)
         return CX_OK;
-    batch_report(desc, min_flux, 0, r->beam_count);
+    batch_report(desc, r, 0);
     if (!sort_into_groups(&bt))
         return diag_fail(d, CX_RUNTIME, "trace: out of memory sorting %d beams", r->beam_count);
     for (int i = 0, next = BATCH_REPORT_BEAMS; i < r->beam_count;) {
         if (i >= next) {
-            batch_report(desc, min_flux, i, r->beam_count);
+            batch_report(desc, r, i);
             next += BATCH_REPORT_BEAMS;
         }
         int j = i + 1;

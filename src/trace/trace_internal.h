@@ -123,9 +123,9 @@ optics_stokes trace_stokes_turn(optics_stokes in, double c, double s);
 
 /* Sorts the exit beams into batches and writes the matched vertices. `labels` runs parallel
  * to r->vertices. Reports its progress to desc->progress (TRACE_PROGRESS_BATCHING, with the
- * cut-off min_flux). */
+ * run's cut-off, r->stats.min_flux). */
 cx_status trace_build_batches(trace_result *r, const int32_t *labels, const trace_desc *desc,
-                              double min_flux, cx_diag *d);
+                              cx_diag *d);
 
 /* A piece of a beam cut out by one target face (a "virtual facet"). */
 typedef struct trace_piece {
