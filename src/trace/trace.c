@@ -493,9 +493,11 @@ cx_status trace_check(const trace_desc *desc, cx_diag *d)
 }
 
 /* One pass of a run at the cut-off min_flux: the exit beams in r, not yet batched, and the
- * stats. */
+ * stats. With give_up the pass is one that trace_run traces again at another cut-off if it
+ * spends the budget: a parallel pass then need not be redone in order to cut as one thread
+ * would, and r holds an incomplete result, with cut_by_budget > 0 (trace_parallel). */
 static cx_status trace_pass(const trace_desc *desc, trace_result *r, double min_flux, int pass,
-                            cx_diag *d)
+                            bool give_up, cx_diag *d)
 {
     trace_reset_result(r);
     scene_light fallback;
@@ -510,7 +512,7 @@ static cx_status trace_pass(const trace_desc *desc, trace_result *r, double min_
     /* One thread too runs as a worker: it takes each face with all its samples, so the later
      * samples find the first one's seeds in the cache before other faces' paths push them
      * out (trace_beam.c). The batches put the beams in order whoever traced them. */
-    if (!trace_parallel(&tr, desc->threads > 1 ? desc->threads : 1, light, e)) {
+    if (!trace_parallel(&tr, desc->threads > 1 ? desc->threads : 1, light, e, give_up)) {
         if (tr.status == CX_OK) { /* the budget was spent on threads: redo in order */
             trace_reset_result(r);
             init_tracer(&tr, desc, r, light, e, min_flux, pass);
@@ -543,8 +545,12 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     double start = desc->min_flux == 0.0 ? TRACE_DEFAULT_MIN_FLUX : desc->min_flux;
     double min_flux = start, lower = 1.0;
     int passes = 0;
+    /* A pass that spends the budget is traced again at another cut-off (given up) where it is
+     * a lowered one of min_flux_auto (the one before is kept) or at the default (raised), but
+     * for the last raise. */
     for (;;) {
-        if (trace_pass(desc, r, min_flux, passes, d) != CX_OK)
+        bool give_up = passes > 0 || desc->min_flux == 0.0;
+        if (trace_pass(desc, r, min_flux, passes, give_up, d) != CX_OK)
             return d->status;
         passes++;
         if (!desc->min_flux_auto || !(min_flux > 0.0) || auto_done(&r->stats, min_flux))
@@ -556,7 +562,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
     bool raised = false;
     if (passes > 1 && r->stats.cut_by_budget > 0) {
         min_flux = start / (lower / 10.0);
-        if (trace_pass(desc, r, min_flux, passes, d) != CX_OK)
+        if (trace_pass(desc, r, min_flux, passes, false, d) != CX_OK)
             return d->status;
         passes++;
     } else if (desc->min_flux == 0.0 && r->stats.cut_by_budget > 0) {
@@ -566,7 +572,7 @@ cx_status trace_run(const trace_desc *desc, trace_result *r, cx_diag *d)
         raised = true;
         for (int k = 0; k < TRACE_FIT_RAISES && r->stats.cut_by_budget > 0; k++) {
             min_flux *= TRACE_FIT_FACTOR;
-            if (trace_pass(desc, r, min_flux, passes, d) != CX_OK)
+            if (trace_pass(desc, r, min_flux, passes, k < TRACE_FIT_RAISES - 1, d) != CX_OK)
                 return d->status;
             passes++;
         }

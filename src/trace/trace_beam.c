@@ -240,9 +240,24 @@ static bool too_small(const trace_tracer *tr, double flux)
 {
     return !(flux > 0.0) || flux < tr->flux_cut;
 }
-static bool budget_spent(const trace_tracer *tr)
+/* The budget counts this worker's beams and bytes, and in a parallel run what the others have
+ * published (trace_shared_budget), to which this one adds its own now and then. */
+static bool budget_spent(trace_tracer *tr)
 {
-    return tr->r->beam_count >= tr->max_beams || trace_kept_bytes(tr->r) >= tr->max_bytes;
+    long beams = tr->r->beam_count, bytes = trace_kept_bytes(tr->r);
+    trace_shared_budget *sh = tr->shared;
+    if (sh) {
+        if (beams - tr->published_beams >= TRACE_PUBLISH_BEAMS) {
+            atomic_fetch_add_explicit(&sh->beams, beams - tr->published_beams,
+                                      memory_order_relaxed);
+            atomic_fetch_add_explicit(&sh->bytes, bytes - tr->published_bytes,
+                                      memory_order_relaxed);
+            tr->published_beams = beams, tr->published_bytes = bytes;
+        }
+        beams += atomic_load_explicit(&sh->beams, memory_order_relaxed) - tr->published_beams;
+        bytes += atomic_load_explicit(&sh->bytes, memory_order_relaxed) - tr->published_bytes;
+    }
+    return beams >= tr->max_beams || bytes >= tr->max_bytes;
 }
 
 /* ---- inside ---------------------------------------------------------------------------- */

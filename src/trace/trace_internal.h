@@ -8,6 +8,7 @@
 #ifndef CAUSTICS_TRACE_INTERNAL_H
 #define CAUSTICS_TRACE_INTERNAL_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -232,6 +233,17 @@ typedef struct trace_scratch {
 
 /* ---- the run (trace.c) and the beams (trace_beam.c) ----------------------------------- */
 
+/* The budget of a parallel run (trace_parallel.c), shared by its workers: the beams and the
+ * trace_kept_bytes that each has published of what it keeps, every TRACE_PUBLISH_BEAMS beams.
+ * A worker counts its own and the others' published against the whole budget, which never
+ * overestimates the run's total: so where the run keeps fewer beams than the budget, no
+ * worker cuts any. */
+#define TRACE_PUBLISH_BEAMS 1024
+typedef struct trace_shared_budget {
+    _Alignas(TRACE_CACHE_LINE) atomic_long beams;
+    atomic_long bytes;
+} trace_shared_budget;
+
 /* The state of one trace_run. */
 typedef struct trace_tracer {
     const trace_desc *desc;
@@ -248,8 +260,11 @@ typedef struct trace_tracer {
     double flux_cut; /* the cut-off of the current face's beams: flux_min, or less (trace_pair) */
     double min_flux; /* the run's cut-off (the share), and its pass, for desc->progress */
     int pass;
-    /* the budget: the most beams kept, and the most trace_kept_bytes */
+    /* the budget: the most beams kept, and the most trace_kept_bytes; in a parallel run, the
+     * run's, shared with the other workers (NULL otherwise), and what this one published */
     long max_beams, max_bytes;
+    trace_shared_budget *shared;
+    long published_beams, published_bytes;
     double scale; /* the caster's bounding-box diagonal */
     vec3 e1, e2;  /* cross-section basis of the beam being cut */
     bool polarized;
@@ -294,11 +309,14 @@ void trace_reset_result(trace_result *r);
  * first), each taking the next face not yet taken with all its samples, and gathers their
  * beams into tr's result, which the first worker traces into (before trace_build_batches puts
  * them in order), their sums and counts into tr. False when the run must be redone on one
- * thread, pair by pair in order (caster, face, sample): one of several workers spent its
- * share of the budget, whose cut depends on the order of the whole run (tr's result then
- * holds the first worker's beams, to be emptied for the redo; tr->status says whether memory
- * ran out). A lone worker takes the pairs in that order: its result is the run's, budget
- * spent or not. */
-bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e);
+ * thread, pair by pair in order (caster, face, sample): several workers together reached the
+ * budget, whose cut depends on the order of the whole run (tr's result then holds the first
+ * worker's beams, to be emptied for the redo; tr->status says whether memory ran out). But
+ * with give_up, where they kept more beams than the budget holds, so that the run in order
+ * would certainly cut some, it is not redone: it returns true with the result incomplete,
+ * the energy sums and counts partial and cut_by_budget > 0, for a run that only needs to
+ * know the budget is spent (trace_run, which then traces at another cut-off). A lone worker
+ * takes the pairs in that order: its result is the run's, budget spent or not. */
+bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e, bool give_up);
 
 #endif

@@ -26,6 +26,7 @@ typedef struct face_queue {
     long run;                /* faces taken at a time */
     long *caster_face_first; /* [caster_count + 1]: number of caster c's first face */
     atomic_long next;        /* the next face to take */
+    trace_shared_budget budget; /* with more than one worker */
 } face_queue;
 
 /* On cache lines of its own, like its result: the tracer's sums change at every beam. */
@@ -65,11 +66,12 @@ static void *work(void *arg)
     }
 }
 
-/* A worker's tracer: tr's settings with a share of its budget, and result r: the run's own
- * (tr's, for the first worker) or the worker's. Together the workers then keep no more memory
- * than one thread would; one of several that spends its share has the run redone in order
+/* A worker's tracer: tr's settings, with the budget shared among several workers (q->budget),
+ * and result r: the run's own (tr's, for the first worker) or the worker's. Together the
+ * workers then keep at most what one thread would, and each other one's unpublished beams
+ * (fewer than TRACE_PUBLISH_BEAMS); once they reach the budget, the run is redone in order
  * (trace_parallel). */
-static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int threads)
+static bool prepare(trace_tracer *tr, worker *w, trace_result *r, face_queue *q, int threads)
 {
     if (!r->scratch && !(r->scratch = calloc(1, sizeof *r->scratch)))
         return false;
@@ -81,8 +83,8 @@ static bool prepare(trace_tracer *tr, worker *w, trace_result *r, int threads)
     w->tr = *tr;
     w->tr.r = r, w->tr.s = s, w->tr.st = &r->stats;
     w->tr.caster = -1; /* no caster set up yet */
-    w->tr.max_beams = tr->max_beams / threads > 0 ? tr->max_beams / threads : 1;
-    w->tr.max_bytes = tr->max_bytes / threads;
+    w->tr.shared = threads > 1 ? &q->budget : NULL;
+    w->tr.published_beams = w->tr.published_bytes = 0;
     w->tr.incident = w->tr.exit = w->tr.on_plane = w->tr.absorbed = w->tr.cutoff =
         (trace_sum){0};
     return true;
@@ -211,10 +213,12 @@ static bool make_queue(const trace_desc *desc, int threads, face_queue *q)
     q->run = q->faces / ((long)threads * TRACE_RUNS_PER_WORKER);
     q->run = q->run > 1 ? q->run : 1;
     atomic_init(&q->next, 0);
+    atomic_init(&q->budget.beams, 0);
+    atomic_init(&q->budget.bytes, 0);
     return true;
 }
 
-bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
+bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e, bool give_up)
 {
     worker w[TRACE_MAX_THREADS];
     face_queue q;
@@ -225,7 +229,7 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
     for (int k = 0; k < threads; k++) {
         w[k].light = light, w[k].e = e, w[k].queue = &q, w[k].reports = k == 0;
         trace_result *r = k == 0 ? tr->r : &tr->s->workers[k - 1].r;
-        if (!prepare(tr, &w[k], r, threads)) {
+        if (!prepare(tr, &w[k], r, &q, threads)) {
             free(q.caster_face_first);
             return trace_out_of_memory(tr);
         }
@@ -240,14 +244,22 @@ bool trace_parallel(trace_tracer *tr, int threads, vec3 light, double e)
         bytes += trace_kept_bytes(w[k].tr.r);
         whole = whole && w[k].tr.st->cut_by_budget == 0;
     }
-    /* Each worker had a share of the budget: if none spent its share, together they kept
-     * less than the whole (the bytes add up as the beams do), so the run on one thread would
-     * have found the budget unspent at every beam, and cut nothing either. A lone worker
-     * traced the pairs in that run's order, with the whole budget. */
+    /* The workers counted their own beams and what the others had published against the
+     * budget, never more than all kept: if together they kept less than the budget (the bytes
+     * add up as the beams do), none cut any, and the run on one thread would have found the
+     * budget unspent at every beam, and cut nothing either. A lone worker traced the pairs in
+     * that run's order, with the whole budget. More beams than the budget holds means the run
+     * in order cuts the ones past it: to know that is enough with give_up. */
     bool ok = tr->status == CX_OK &&
               (threads == 1 || (whole && beams < tr->max_beams && bytes < tr->max_bytes));
     if (ok)
         merge(tr, w, threads);
+    if (!ok && give_up && tr->status == CX_OK && beams > tr->max_beams) {
+        for (int k = 0; k < threads; k++)
+            add_counts(tr, &w[k].tr);
+        tr->st->cut_by_budget += tr->st->cut_by_budget == 0;
+        ok = true;
+    }
     free(q.caster_face_first);
     return ok && tr->status == CX_OK;
 }

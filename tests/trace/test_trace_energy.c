@@ -381,6 +381,14 @@ static void threads_match(void)
               close_flux(a->plane_flux, b->plane_flux, e) &&
               close_flux(a->cutoff_flux, b->cutoff_flux, e) && b->energy_error <= 1e-13);
     }
+    /* a budget the run just fits in: the workers share it, so none cuts (an equal share each
+     * would be spent by the one with the most beams) */
+    desc.max_beams = one.beam_count + 1;
+    for (size_t k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+        desc.threads = counts[k];
+        CHECK(trace_run(&desc, &many, &d) == CX_OK);
+        CHECK(same_result(&one, &many) && many.stats.cut_by_budget == 0);
+    }
     /* a budget the workers spend: the run is redone in order, so it cuts as on one thread (at
      * a cut-off given, which is not raised to fit the budget as the default is) */
     desc.threads = 1;
@@ -623,6 +631,16 @@ static void cutoff_fit(const char *dir)
            "%g cut by the budget from %d\n",
            desc.max_beams, st->min_flux, fit, lit, TRACE_DEFAULT_MIN_FLUX, cut);
     CHECK(fit == lit && cut < lit);
+    /* on threads the raise ends where it ends on one: the passes that spend the budget are
+     * given up without a redo in order, and the last one is the same result */
+    desc.min_flux = 0.0;
+    for (int threads = 2; threads <= 7; threads += 5) {
+        desc.threads = threads;
+        CHECK(trace_run(&desc, &given, &d) == CX_OK);
+        CHECK(given.stats.min_flux == st->min_flux &&
+              given.stats.min_flux_passes == st->min_flux_passes &&
+              given.stats.cut_by_budget == 0 && same_result(&fitted, &given));
+    }
     trace_result_free(&plain);
     trace_result_free(&fitted);
     trace_result_free(&given);
