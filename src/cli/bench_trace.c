@@ -61,11 +61,8 @@ static cx_status time_case(const scene *s, const optics_ior_model *iors, int cou
     return st;
 }
 
-static cx_status run_table(const cli_scene_opts *o, const scene *s, int runs, cx_diag *d)
+static cx_status run_table(const scene *s, const optics_ior_model *iors, int runs, cx_diag *d)
 {
-    optics_ior_model *iors;
-    if (cli_caster_iors(o, s, &iors, d) != CX_OK)
-        return d->status;
     int cores = trace_cpu_count();
     printf("scene: %s, %d runs per case, one core but for the last column (%d)\n\n", s->path,
            runs, cores);
@@ -91,18 +88,15 @@ static cx_status run_table(const cli_scene_opts *o, const scene *s, int runs, cx
                    ms > 0.0 ? (double)all.beams / (ms * 1e-3) : 0.0, plane_ms, cores_ms);
     }
     trace_result_free(&r);
-    free(iors);
     return st;
 }
 
 /* The flux cut-off's trade: for N = 3 at depth 8 on one core, each cut-off's median time, the
  * flux it leaves out (dim_flux; the depth's cut comes on top) and the plane flux, as shares of
  * the incident flux. */
-static cx_status run_cutoff_table(const cli_scene_opts *o, const scene *s, int runs, cx_diag *d)
+static cx_status run_cutoff_table(const scene *s, const optics_ior_model *iors, int runs,
+                                  cx_diag *d)
 {
-    optics_ior_model *iors;
-    if (cli_caster_iors(o, s, &iors, d) != CX_OK)
-        return d->status;
     printf("\nflux cut-off against time: N = 3, depth 8, one core (default --min-flux %g)\n\n",
            TRACE_DEFAULT_MIN_FLUX);
     printf("| --min-flux |    beams | cut off by it, of incident | plane flux, of incident | "
@@ -122,7 +116,6 @@ static cx_status run_cutoff_table(const cli_scene_opts *o, const scene *s, int r
                    100.0 * t->dim_flux / in, 100.0 * t->plane_flux / in, ms);
     }
     trace_result_free(&r);
-    free(iors);
     return st;
 }
 
@@ -154,8 +147,11 @@ int cli_bench_trace(int argc, char **argv)
     scene s;
     if (cli_load_scene(&o, &s, &d) != CX_OK)
         goto fail;
-    if (run_table(&o, &s, (int)runs, &d) == CX_OK)
-        run_cutoff_table(&o, &s, (int)runs, &d);
+    optics_ior_model *iors;
+    if (cli_caster_iors(&o, &s, &iors, &d) == CX_OK &&
+        run_table(&s, iors, (int)runs, &d) == CX_OK)
+        run_cutoff_table(&s, iors, (int)runs, &d);
+    free(iors);
     scene_free(&s);
     if (d.status == CX_OK)
         return 0;
