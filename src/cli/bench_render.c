@@ -147,11 +147,10 @@ static cx_status bench_one(const bench_opts *o, bench_state *b, const bench_case
         return d->status;
     gpu_frame_desc f = frame_desc(b, c);
     gpu_frame_stats st;
-    /* per frame: GPU, its compute and raster parts, the compute pass's three dispatches, and
-     * upload + GPU + read-back */
-    double *ms = calloc(7 * (size_t)o->frames, sizeof *ms);
+    /* per frame: GPU, its compute and raster parts, and upload + GPU + read-back */
+    double *ms = calloc(4 * (size_t)o->frames, sizeof *ms);
     double *gpu = ms, *compute = ms + o->frames, *raster = ms + 2 * o->frames;
-    double *frame = ms + 3 * o->frames, *part = ms + 4 * o->frames;
+    double *frame = ms + 3 * o->frames;
     cx_status s = ms ? gpu_render_frame(&b->renderer, &f, NULL, &st, d) /* warm-up */
                      : diag_fail(d, CX_RUNTIME, "out of memory");
     for (int k = 0; s == CX_OK && k < o->frames; k++) {
@@ -160,17 +159,12 @@ static cx_status bench_one(const bench_opts *o, bench_state *b, const bench_case
         compute[k] = st.compute_ms;
         raster[k] = st.raster_ms;
         frame[k] = st.upload_ms + st.gpu_ms + st.readback_ms;
-        part[k] = st.project_ms;
-        part[o->frames + k] = st.sweeps_ms;
-        part[2 * o->frames + k] = st.lists_ms;
     }
     if (s == CX_OK)
-        printf("%-11s N=%-3d %5ld draws %5ld cmds  gpu %8.3f ms (compute %6.3f: project %5.3f, "
-               "sweeps %6.3f, lists %5.3f; raster %7.3f)  upload+gpu+readback %9.3f ms\n",
+        printf("%-11s N=%-3d %5ld draws %5ld cmds  gpu %8.3f ms (compute %6.3f, raster %7.3f)  "
+               "upload+gpu+readback %9.3f ms\n",
                c->name, b->samples.count, st.draws, st.draw_commands, median(gpu, o->frames),
-               median(compute, o->frames), median(part, o->frames),
-               median(part + o->frames, o->frames), median(part + 2 * o->frames, o->frames),
-               median(raster, o->frames), median(frame, o->frames));
+               median(compute, o->frames), median(raster, o->frames), median(frame, o->frames));
     free(ms);
     return s;
 }
@@ -271,13 +265,12 @@ int cli_bench_render(int argc, char **argv)
                "                             [--single-sample] [--only PART] [--device N]\n"
                "                             [scene options]\n"
                "Median GPU ms per frame (GPU timestamps) at 528x491 by default, direct light "
-               "off,\n"
-               "split into the compute pass (its dispatches: projection, sweep records, draw\n"
-               "lists) and the raster; then analytic N=3 over the fill floor from alternating\n"
-               "frames (the median of the pairs' ratios), and the light-moving frame (trace +\n"
-               "upload + GPU), with the image kept on the device (as the viewer) and read back\n"
-               "(as render), each with the medians of its stages: trace, upload (with the\n"
-               "plan), GPU, read-back and the rest (submission and waits).\n"
+               "off;\n"
+               "then analytic N=3 over the fill floor from alternating frames (the median of\n"
+               "the pairs' ratios), and the light-moving frame (trace + upload + GPU), with\n"
+               "the image kept on the device (as the viewer) and read back (as render),\n"
+               "each with the medians of its stages: trace, upload (with the plan), GPU,\n"
+               "read-back and the rest (submission and waits).\n"
                "  --single-sample      one point per pixel instead of 4 (the viewer's preview\n"
                "                       while the light moves: --single-sample --width 256\n"
                "                       --height 256)\n"

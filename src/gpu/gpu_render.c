@@ -8,15 +8,11 @@
 
 #include "gpu/gpu_internal.h"
 
-/* The frame's timestamps, in the order they are written: the compute pass's three dispatches
- * (projection, sweep records, draw lists) lie between the first four. */
 #define QUERY_START 0
-#define QUERY_PROJECTED 1
-#define QUERY_SWEPT 2
-#define QUERY_COMPUTED 3
-#define QUERY_RASTERISED 4
-#define QUERY_COPIED 5
-#define QUERY_COUNT 6
+#define QUERY_COMPUTED 1
+#define QUERY_RASTERISED 2
+#define QUERY_COPIED 3
+#define QUERY_COUNT 4
 
 typedef struct gpu_targets {
     vk_buffer buffers[GPU_BUFFER_COUNT];
@@ -418,11 +414,9 @@ static void record_compute(const gpu_renderer *r, VkCommandBuffer cmd, const gpu
     const VkAccessFlags2 reads = VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
                                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
     dispatch(r, cmd, p->project, plan->vertex_count);
-    timestamp(r, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, QUERY_PROJECTED);
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, reads);
     dispatch(r, cmd, p->sweeps, plan->sweep_count);
-    timestamp(r, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, QUERY_SWEPT);
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                reads | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -681,9 +675,6 @@ static cx_status read_timestamps(const gpu_renderer *r, gpu_frame_stats *st, dou
     if (vk_check(res, "vkGetQueryPoolResults", d) != CX_OK)
         return d->status;
     double tick_ms = r->ctx->properties.limits.timestampPeriod * 1e-6;
-    st->project_ms = (double)(t[QUERY_PROJECTED] - t[QUERY_START]) * tick_ms;
-    st->sweeps_ms = (double)(t[QUERY_SWEPT] - t[QUERY_PROJECTED]) * tick_ms;
-    st->lists_ms = (double)(t[QUERY_COMPUTED] - t[QUERY_SWEPT]) * tick_ms;
     st->compute_ms = (double)(t[QUERY_COMPUTED] - t[QUERY_START]) * tick_ms;
     st->raster_ms = (double)(t[QUERY_RASTERISED] - t[QUERY_COMPUTED]) * tick_ms;
     st->gpu_ms = st->compute_ms + st->raster_ms;

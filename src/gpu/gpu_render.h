@@ -82,9 +82,6 @@ typedef struct gpu_frame_stats {
     long nonfinite_pixels;    /* NaN or Inf found on read-back (set to 0 in the image) */
     long focus_records;       /* draws with a zero-area side, its flux spread flat (DESIGN §7) */
     double upload_ms, compute_ms, raster_ms, gpu_ms, readback_ms;
-    /* compute_ms's parts: the projection, the sweep records and the draw lists (0 without
-     * timestamps) */
-    double project_ms, sweeps_ms, lists_ms;
     double direct_rgb[3];     /* the direct light's linear RGB outside the shadow (0 when off) */
 } gpu_frame_stats;
 

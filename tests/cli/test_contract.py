@@ -91,14 +91,6 @@ check(rc == 0 and "1 point per pixel" in out and "fill floor" in out and
       re.search(r"light moving: trace\+upload\+gpu, image kept \(viewer\) +\d+\.\d+ ms", out) and
       re.search(r"light moving: trace\+upload\+gpu\+readback +\d+\.\d+ ms", out),
       f"bench render --single-sample: exit {rc}, {out[:200]} {err[:200]}")
-# With one frame a row's medians are that frame's: the compute pass's three dispatches add up to
-# it, to the rounding of the four printed values.
-parts = re.findall(r"\(compute +(\d+\.\d+): project (\d+\.\d+), sweeps +(\d+\.\d+), "
-                   r"lists (\d+\.\d+); raster", out)
-check(len(parts) == 8 and
-      all(abs(float(p) + float(s) + float(l) - float(c)) <= 0.0021 and float(s) > 0
-          for c, p, s, l in parts),
-      f"bench render: compute parts {parts}")
 # --only runs one part: here the light-moving frame, and nothing of the table or the ratio.
 rc, out, err = run("bench", "render", valid, "--only", "moving", "--width", "64", "--height",
                    "64", "--frames", "1")
