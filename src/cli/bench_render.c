@@ -64,6 +64,14 @@ static double median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/* The q-quantile of v[0..n), sorted (as median leaves it), interpolated between ranks. */
+static double sorted_quantile(const double *v, int n, double q)
+{
+    double at = q * (n - 1);
+    int k = (int)at;
+    return k + 1 < n ? v[k] + (at - k) * (v[k + 1] - v[k]) : v[n - 1];
+}
+
 static cx_status parse_args(int argc, char **argv, bench_opts *o, cx_diag *d)
 {
     *o = (bench_opts){.frames = BENCH_DEFAULT_FRAMES};
@@ -171,7 +179,9 @@ static cx_status bench_one(const bench_opts *o, bench_state *b, const bench_case
 
 /* The target ratio, analytic N = 3 over the fill floor, measured as a shared machine allows:
  * the two kinds of frame alternate, so a slow minute slows both, and each pair's ratio is taken
- * before the median. */
+ * before the median. The pairs' quartiles say how far it can be trusted; the two kinds' own
+ * medians, printed after them, come from different pairs, so their quotient need not be the
+ * ratio. */
 static cx_status bench_ratio(const bench_opts *o, bench_state *b, cx_diag *d)
 {
     bench_case analytic = cases[0], fill = cases[sizeof cases / sizeof cases[0] - 1];
@@ -191,11 +201,13 @@ static cx_status bench_ratio(const bench_opts *o, bench_state *b, cx_diag *d)
         f[k] = st.gpu_ms;
         ratio[k] = f[k] > 0.0 ? a[k] / f[k] : 0.0;
     }
-    if (s == CX_OK)
-        printf("%-11s N=%-3d over the fill floor, frames alternating: %.2fx (gpu %.3f ms over "
-               "%.3f ms)\n",
-               analytic.name, b->samples.count, median(ratio, o->frames), median(a, o->frames),
-               median(f, o->frames));
+    if (s == CX_OK) {
+        double mid = median(ratio, o->frames); /* sorts ratio, which the quartiles read */
+        printf("%-11s N=%-3d over the fill floor, frames alternating: %.2fx (quartiles of the "
+               "pairs %.2fx-%.2fx; medians gpu %.3f ms over %.3f ms)\n",
+               analytic.name, b->samples.count, mid, sorted_quantile(ratio, o->frames, 0.25),
+               sorted_quantile(ratio, o->frames, 0.75), median(a, o->frames), median(f, o->frames));
+    }
     free(ms);
     return s;
 }
@@ -267,10 +279,10 @@ int cli_bench_render(int argc, char **argv)
                "Median GPU ms per frame (GPU timestamps) at 528x491 by default, direct light "
                "off;\n"
                "then analytic N=3 over the fill floor from alternating frames (the median of\n"
-               "the pairs' ratios), and the light-moving frame (trace + upload + GPU), with\n"
-               "the image kept on the device (as the viewer) and read back (as render),\n"
-               "each with the medians of its stages: trace, upload (with the plan), GPU,\n"
-               "read-back and the rest (submission and waits).\n"
+               "the pairs' ratios, and their quartiles), and the light-moving frame (trace +\n"
+               "upload + GPU), with the image kept on the device (as the viewer) and read\n"
+               "back (as render), each with the medians of its stages: trace, upload (with\n"
+               "the plan), GPU, read-back and the rest (submission and waits).\n"
                "  --single-sample      one point per pixel instead of 4 (the viewer's preview\n"
                "                       while the light moves: --single-sample --width 256\n"
                "                       --height 256)\n"

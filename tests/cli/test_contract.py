@@ -105,6 +105,14 @@ stages = [[float(v) for v in m] for m in re.findall(
 check(len(totals) == 2 and len(stages) == 2 and
       all(abs(sum(st) - t) <= 0.006 and st[0] > 0 and st[2] > 0 for st, t in zip(stages, totals)),
       f"bench render --only moving: stages {stages} against totals {totals}")
+# The ratio comes with the quartiles of the pairs' ratios, which bracket their median.
+rc, out, err = run("bench", "render", valid, "--only", "ratio", "--width", "64", "--height", "64",
+                   "--frames", "3")
+m = re.search(r"frames alternating: (\d+\.\d\d)x \(quartiles of the pairs (\d+\.\d\d)x-"
+              r"(\d+\.\d\d)x; medians gpu \d+\.\d+ ms over \d+\.\d+ ms\)", out)
+check(rc == 0 and m is not None and float(m[2]) <= float(m[1]) <= float(m[3]) and
+      "light moving" not in out and "draws" not in out,
+      f"bench render --only ratio: exit {rc}, {out[:300]} {err[:200]}")
 rc, _, err = run("bench", "render", valid, "--only", "everything")
 check(rc == 2 and len(err.strip().splitlines()) == 1, f"bench render --only everything: {err}")
 
