@@ -58,18 +58,19 @@ static int compare_doubles(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof v[0], compare_doubles);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 /* The q-quantile of v[0..n), sorted (as median leaves it), interpolated between ranks. */
 static double sorted_quantile(const double *v, int n, double q)
 {
     double at = q * (n - 1);
     int k = (int)at;
     return k + 1 < n ? v[k] + (at - k) * (v[k + 1] - v[k]) : v[n - 1];
+}
+
+/* Sorts v and returns its median. */
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof v[0], compare_doubles);
+    return sorted_quantile(v, n, 0.5);
 }
 
 static cx_status parse_args(int argc, char **argv, bench_opts *o, cx_diag *d)
