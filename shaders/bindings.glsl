@@ -45,7 +45,7 @@ vec2 hull_vertex(uint i) { return texelFetch(hull_texels, int(i)).xy; }
 
 gpu_sweep sweep_record(uint r)
 {
-    int at = 5 * int(r);
+    int at = 7 * int(r);
     gpu_sweep s;
     s.colour_a = uintBitsToFloat(texelFetch(sweep_texels, at));
     s.colour_b = uintBitsToFloat(texelFetch(sweep_texels, at + 1));
@@ -62,6 +62,8 @@ gpu_sweep sweep_record(uint r)
     s.hull_count = hull.y;
     s.exact = hull.z;
     s.orientation = uintBitsToFloat(hull.w);
+    s.weight_a = uintBitsToFloat(texelFetch(sweep_texels, at + 5));
+    s.weight_b = uintBitsToFloat(texelFetch(sweep_texels, at + 6));
     return s;
 }
 

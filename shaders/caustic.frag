@@ -3,8 +3,9 @@
 // at points of the pixel; with CAUSTIC_FLIPPING for those among them whose polygon flips
 // through a line focus (their orientation is 0: both orientations are tested);
 // and with CAUSTIC_PER_PIXEL for those deposited by exact pixel coverage:
-//   analytic sweep  c_a (ω_a i0 + f_a) + c_b (ω_b i1 + f_b),  (i0, i1) = sweep_coverage(x)
-//                   averaged over the pixel's points x
+//   analytic sweep  c_a (W_a · m + f_a) + c_b (W_b · m + f_b),  m = sweep_coverage_split(x)
+//                   averaged over the pixel's points x (one sweep: W_a · m = ω_a i0 and
+//                   W_b · m = ω_b i1; a black end joined to its sweep: sweep_record_weights)
 //   flat polygon    c_a w_a (1 - t) + c_b w_b t                (t = 0 unless blending)
 #version 460
 #extension GL_GOOGLE_include_directive : require
@@ -17,6 +18,8 @@ layout(location = 2) flat in vec4 v_colour_a;
 layout(location = 3) flat in vec4 v_colour_b;
 layout(location = 4) flat in vec4 v_origin_spread;
 layout(location = 5) flat in uvec4 v_fields;
+layout(location = 6) flat in vec4 v_weight_a;
+layout(location = 7) flat in vec4 v_weight_b;
 layout(location = 0) out vec4 out_colour;
 
 uint g_pa, g_pb, g_edges;
@@ -80,6 +83,8 @@ gpu_sweep record_from_inputs()
     rec.kind = v_fields.z;
     rec.hull_count = rec.exact = 0u;
     rec.orientation = uintBitsToFloat(v_fields.w);
+    rec.weight_a = v_weight_a;
+    rec.weight_b = v_weight_b;
     return rec;
 }
 
@@ -88,25 +93,26 @@ layout(constant_id = GPU_SPEC_POINTS_PER_PIXEL) const uint POINTS_PER_PIXEL = 4u
 const vec2 fixed_points[4] =
     vec2[4](vec2(0.375, 0.125), vec2(0.875, 0.375), vec2(0.125, 0.625), vec2(0.625, 0.875));
 
-// (i0, i1) of the record at the pixel: the mean over its points.
-vec2 pixel_coverage(gpu_sweep rec)
+// The split moments of the record at the pixel: the mean over its points.
+vec4 pixel_coverage(gpu_sweep rec)
 {
     bool jittered = jittered_record(rec);
     vec2 pixel = floor(gl_FragCoord.xy);
     if (POINTS_PER_PIXEL != 4u) {
         vec2 offset = jittered ? sweep_jitter(uvec2(pixel), 0u, 1u) : vec2(0.5);
-        return sweep_coverage_edges(pixel_point(pixel + offset) - rec.origin, rec.vertex_count,
-                                    0.0, 0.0);
+        return sweep_coverage_edges_split(pixel_point(pixel + offset) - rec.origin,
+                                          rec.vertex_count, 0.0, 0.0);
     }
-    vec4 xs, ys, i0, i1;
+    vec4 xs, ys, m0, m1, m2, m3;
     for (uint k = 0u; k < 4u; k++) {
         vec2 offset = jittered ? sweep_jitter(uvec2(pixel), k, 4u) : fixed_points[k];
         vec2 x = pixel_point(pixel + offset) - rec.origin;
         xs[k] = x.x;
         ys[k] = x.y;
     }
-    sweep_coverage_edges4(xs, ys, rec.vertex_count, 0.0, 0.0, rec.orientation, i0, i1);
-    return vec2(dot(i0, vec4(0.25)), dot(i1, vec4(0.25)));
+    sweep_coverage_edges4(xs, ys, rec.vertex_count, 0.0, 0.0, rec.orientation, m0, m1, m2, m3);
+    vec4 mean = vec4(0.25);
+    return vec4(dot(m0, mean), dot(m1, mean), dot(m2, mean), dot(m3, mean));
 }
 
 void main()
@@ -117,13 +123,13 @@ void main()
         rgb = rec.colour_a.rgb * (rec.colour_a.w * (1.0 - v_t)) +
               rec.colour_b.rgb * (rec.colour_b.w * v_t);
     } else {
-        vec2 w = vec2(rec.colour_a.w, rec.colour_b.w), it = vec2(0.0);
-        if (w != vec2(0.0)) {
+        vec4 m = vec4(0.0);
+        if (rec.colour_a.w != 0.0 || rec.colour_b.w != 0.0) {
             g_edges = rec.hull_first;
-            it = pixel_coverage(rec);
+            m = pixel_coverage(rec);
         }
-        rgb = rec.colour_a.rgb * (w.x * it.x + rec.spread.x) +
-              rec.colour_b.rgb * (w.y * it.y + rec.spread.y);
+        rgb = rec.colour_a.rgb * (dot(rec.weight_a, m) + rec.spread.x) +
+              rec.colour_b.rgb * (dot(rec.weight_b, m) + rec.spread.y);
     }
     out_colour = vec4(rgb, 0.0);
 }

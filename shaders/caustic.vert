@@ -16,6 +16,8 @@ layout(location = 3) flat out vec4 v_colour_b;
 layout(location = 4) flat out vec4 v_origin_spread;
 // hull_first (where the edges are), vertex_count, kind, the orientation's float bits
 layout(location = 5) flat out uvec4 v_fields;
+layout(location = 6) flat out vec4 v_weight_a;
+layout(location = 7) flat out vec4 v_weight_b;
 
 // Corner c (0..3, counter-clockwise) of the box of lerp(a, b, t) grown by GPU_BOX_GROWTH pixels.
 vec2 grown_box_corner(gpu_sweep rec, float t, uint c)
@@ -56,5 +58,7 @@ void main()
     v_colour_b = rec.colour_b;
     v_origin_spread = vec4(rec.origin, rec.spread);
     v_fields = uvec4(rec.hull_first, rec.vertex_count, rec.kind, floatBitsToUint(rec.orientation));
+    v_weight_a = rec.weight_a;
+    v_weight_b = rec.weight_b;
     gl_Position = plane_to_clip(p);
 }

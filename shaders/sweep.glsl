@@ -33,6 +33,10 @@
 // relative error, so coincidence is judged at ~8 ulp and area at ~1e2 ulp · n.
 #define SWEEP_COINCIDENT_REL 1e-6
 #define SWEEP_SINGULAR_REL 1e-5
+// The parts of a draw record (sweep.h, sweep_record_weights).
+#define SWEEP_PART_WHOLE 0u
+#define SWEEP_PART_START 1u
+#define SWEEP_PART_END 2u
 
 float sweep_cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 
@@ -190,11 +194,19 @@ void sweep_test_edge(vec3 c, vec2 r, float mid, float t1, inout bool pos, inout 
 // The edges of the sweep shorter than this are skipped.
 float sweep_tolerance(uint n) { return SWEEP_COINCIDENT_REL * sweep_extent(n); }
 
-// The general walk: [0, 1] cut at every edge root, each piece tested at its midpoint (tol and
-// reach only serve SWEEP_EDGE when it forms the edges here).
-vec2 sweep_coverage_pieces(vec2 x, uint n, float tol, float reach)
+// (∫ dt, ∫ t dt) over [u, v] (xy) and over [u, v] ∩ [1/2, 1] (zw): zeros where it is empty,
+// with no test.
+vec4 sweep_interval_split(float u, float v)
 {
-    vec2 s = vec2(0.0);
+    float len = max(v - u, 0.0), w = max(u, 0.5), late = max(v - w, 0.0);
+    return vec4(len, 0.5 * len * (u + v), late, 0.5 * late * (w + v));
+}
+
+// The general walk: [0, 1] cut at every edge root, each piece tested at its midpoint (tol and
+// reach only serve SWEEP_EDGE when it forms the edges here); the split moments (sweep.h).
+vec4 sweep_coverage_pieces_split(vec2 x, uint n, float tol, float reach)
+{
+    vec4 s = vec4(0.0);
     if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return s;
     float t0 = 0.0, t1 = 0.0;
     for (uint pass = 0u; pass < 2u * n + 2u; pass++) {
@@ -206,16 +218,20 @@ vec2 sweep_coverage_pieces(vec2 x, uint n, float tol, float reach)
             vec3 c = sweep_edge_at(e, x);
             sweep_test_edge(c, sweep_roots(c), mid, t1, pos, neg, next);
         }
-        if (pos != neg && t1 > t0) {
-            float len = t1 - t0, m1 = len * mid;
-            s.x += len - m1;
-            s.y += m1;
-        }
+        if (pos != neg && t1 > t0) s += sweep_interval_split(t0, t1);
         if (t1 >= 1.0) break;
         t0 = t1;
         t1 = next;
     }
     return s;
+}
+
+// The split moments (m0, m1, m2, m3) folded into (i0, i1) = (m0 - m1, m1).
+vec2 sweep_fold(vec4 m) { return vec2(m.x - m.y, m.y); }
+
+vec2 sweep_coverage_pieces(vec2 x, uint n, float tol, float reach)
+{
+    return sweep_fold(sweep_coverage_pieces_split(x, n, tol, reach));
 }
 
 // The part of [0, 1] one edge allows for one orientation (a: which of its pieces [0, r1],
@@ -235,19 +251,11 @@ void sweep_allow(bvec3 a, float r1, float r2, inout float lo, inout float hi, in
     hi = min(hi, h);
 }
 
-// (∫ (1 − t) dt, ∫ t dt) over [u, v], or zeros when it is empty.
-vec2 sweep_interval_moments(float u, float v)
+// sweep_interval_split of [lo, hi] less the hole: without one, hole is (2, 2), which leaves
+// [lo, hi] whole and the second piece empty.
+vec4 sweep_span_split(float lo, float hi, vec2 hole)
 {
-    if (!(v > u)) return vec2(0.0);
-    float len = v - u, m1 = len * 0.5 * (u + v);
-    return vec2(len - m1, m1);
-}
-
-// The moments of [lo, hi] less the hole when holes is 1.
-vec2 sweep_span_moments(float lo, float hi, vec2 hole, uint holes)
-{
-    if (holes == 0u) return sweep_interval_moments(lo, hi);
-    return sweep_interval_moments(lo, min(hi, hole.x)) + sweep_interval_moments(max(lo, hole.y), hi);
+    return sweep_interval_split(lo, min(hi, hole.x)) + sweep_interval_split(max(lo, hole.y), hi);
 }
 
 // Whether c.x + c.y t + c.z t² is > 0 on each of the pieces [0, r1], [r1, r2], [r2, 1] that
@@ -265,14 +273,14 @@ bvec3 sweep_piece_signs(vec3 c, bool in_u, bool in_v)
 // The pieces a allows, or all of them for an edge that is dead.
 bvec3 sweep_or_dead(bvec3 a, bool dead) { return bvec3(a.x || dead, a.y || dead, a.z || dead); }
 
-// (i0, i1) at x in one pass over the edges: per orientation, the intersection of the
-// intervals each edge allows, less their holes; more than one hole falls back to the walk.
+// The split moments at x in one pass over the edges: per orientation, the intersection of
+// the intervals each edge allows, less their holes; more than one hole falls back to the walk.
 // The loop has no exit: a dead edge (all zeros) allows every t in both orientations, and
 // emptiness is tested after it (a CPU device runs a loop that some pixels leave early under
 // masks, 7-10 % slower on llvmpipe).
-vec2 sweep_coverage_edges(vec2 x, uint n, float tol, float reach)
+vec4 sweep_coverage_edges_split(vec2 x, uint n, float tol, float reach)
 {
-    if (n < 3u || n > uint(SWEEP_MAX_VERTICES) || any(isnan(x)) || any(isinf(x))) return vec2(0.0);
+    if (n < 3u || n > uint(SWEEP_MAX_VERTICES) || any(isnan(x)) || any(isinf(x))) return vec4(0.0);
     float lo_p = 0.0, hi_p = 1.0, lo_n = 0.0, hi_n = 1.0;
     vec2 hole_p = vec2(2.0), hole_n = vec2(2.0);
     uint holes_p = 0u, holes_n = 0u;
@@ -290,10 +298,14 @@ vec2 sweep_coverage_edges(vec2 x, uint n, float tol, float reach)
         sweep_allow(sweep_or_dead(pos, dead), r1, r2, lo_p, hi_p, hole_p, holes_p);
         sweep_allow(sweep_or_dead(not(pos), dead), r1, r2, lo_n, hi_n, hole_n, holes_n);
     }
-    if (!live || (!(hi_p > lo_p) && !(hi_n > lo_n))) return vec2(0.0); // x is in no P(t)
-    if (holes_p > 1u || holes_n > 1u) return sweep_coverage_pieces(x, n, tol, reach);
-    return sweep_span_moments(lo_p, hi_p, hole_p, holes_p) +
-           sweep_span_moments(lo_n, hi_n, hole_n, holes_n);
+    if (!live || (!(hi_p > lo_p) && !(hi_n > lo_n))) return vec4(0.0); // x is in no P(t)
+    if (holes_p > 1u || holes_n > 1u) return sweep_coverage_pieces_split(x, n, tol, reach);
+    return sweep_span_split(lo_p, hi_p, hole_p) + sweep_span_split(lo_n, hi_n, hole_n);
+}
+
+vec2 sweep_coverage_edges(vec2 x, uint n, float tol, float reach)
+{
+    return sweep_fold(sweep_coverage_edges_split(x, n, tol, reach));
 }
 
 // Component-wise logic on bvec4 (GLSL has && and || for bool only).
@@ -325,39 +337,39 @@ void sweep_allow4(bvec4 first, vec4 r1, vec4 r2, inout vec4 lo, inout vec4 hi,
     holes += mix(vec4(0.0), vec4(1.0), hole);
 }
 
-// sweep_interval_moments for four intervals: (∫ (1 − t), ∫ t) over [u, v], zeros when empty.
-void sweep_interval_moments4(vec4 u, vec4 v, out vec4 i0, out vec4 i1)
+// sweep_interval_split for four intervals [u, v], added to (l, s, l1, s1), with the first
+// moments doubled (the caller halves their sums once).
+void sweep_interval_split4(vec4 u, vec4 v, inout vec4 l, inout vec4 s, inout vec4 l1,
+                           inout vec4 s1)
 {
-    bvec4 empty = not(greaterThan(v, u));
-    vec4 len = v - u, m1 = len * 0.5 * (u + v);
-    i0 = mix(len - m1, vec4(0.0), empty);
-    i1 = mix(m1, vec4(0.0), empty);
+    vec4 len = max(v - u, vec4(0.0)), w = max(u, vec4(0.5)), late = max(v - w, vec4(0.0));
+    l += len;
+    s += len * (u + v);
+    l1 += late;
+    s1 += late * (w + v);
 }
 
-// sweep_span_moments for four points: [lo, hi] less the hole (hole_lo, hole_hi) where holes is
-// 1 (and the result is not used where it is more).
-void sweep_span_moments4(vec4 lo, vec4 hi, vec4 hole_lo, vec4 hole_hi, vec4 holes, out vec4 i0,
-                         out vec4 i1)
+// sweep_span_split for four points, added to (m0, m1, m2, m3) with m1 and m3 doubled: [lo, hi]
+// less the hole (hole_lo, hole_hi), which is (2, 2) where there is none (the result is not
+// used where there are more).
+void sweep_span_split4(vec4 lo, vec4 hi, vec4 hole_lo, vec4 hole_hi, inout vec4 m0,
+                       inout vec4 m1, inout vec4 m2, inout vec4 m3)
 {
-    bvec4 one = greaterThan(holes, vec4(0.0));
-    vec4 a0, a1, b0, b1;
-    sweep_interval_moments4(lo, mix(hi, min(hi, hole_lo), one), a0, a1);
-    sweep_interval_moments4(max(lo, hole_hi), hi, b0, b1);
-    i0 = mix(a0, a0 + b0, one);
-    i1 = mix(a1, a1 + b1, one);
+    sweep_interval_split4(lo, min(hi, hole_lo), m0, m1, m2, m3);
+    sweep_interval_split4(max(lo, hole_hi), hi, m0, m1, m2, m3);
 }
 
-// sweep_coverage_edges at the four points (xs[k], ys[k]) of one sweep, in one pass over its
-// edges: each edge is loaded once for the four. Point k's (i0, i1) is (i0[k], i1[k]), what
-// sweep_coverage_edges gives that point alone. The sweep's orientation (sweep_orientation)
+// sweep_coverage_edges_split at the four points (xs[k], ys[k]) of one sweep, in one pass over
+// its edges: each edge is loaded once for the four. Point k's split moments are (m0[k], m1[k],
+// m2[k], m3[k]), what sweep_coverage_edges_split gives that point alone. The sweep's orientation (sweep_orientation)
 // must be given, and the edges turned by it (sweep_edge_oriented): then only the positive
 // orientation can hold a point, and only it is tested; where the polygon flips (orientation
 // 0) every point takes the general walk. An includer that defines SWEEP_BOTH_ORIENTATIONS
 // gets the form that tests both, whatever the orientation, for sweeps that flip.
 void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, float orientation,
-                           out vec4 i0, out vec4 i1)
+                           out vec4 m0, out vec4 m1, out vec4 m2, out vec4 m3)
 {
-    i0 = i1 = vec4(0.0);
+    m0 = m1 = m2 = m3 = vec4(0.0);
     if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return;
     vec4 lo_p = vec4(0.0), hi_p = vec4(1.0);
     vec4 hole_lo_p = vec4(2.0), hole_hi_p = vec4(2.0);
@@ -399,19 +411,18 @@ void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, flo
 #endif
     }
     if (!live) return;
-    sweep_span_moments4(lo_p, hi_p, hole_lo_p, hole_hi_p, holes_p, i0, i1);
+    sweep_span_split4(lo_p, hi_p, hole_lo_p, hole_hi_p, m0, m1, m2, m3);
     bvec4 bad = sweep_or4(sweep_or4(isnan(xs), isinf(xs)), sweep_or4(isnan(ys), isinf(ys)));
     // More than one hole in an orientation that holds the point: the general walk, rare.
     bvec4 walk = sweep_and4(greaterThan(hi_p, lo_p), greaterThan(holes_p, vec4(1.0)));
 #ifdef SWEEP_BOTH_ORIENTATIONS
-    vec4 n0, n1;
-    sweep_span_moments4(lo_n, hi_n, hole_lo_n, hole_hi_n, holes_n, n0, n1);
-    i0 += n0;
-    i1 += n1;
+    sweep_span_split4(lo_n, hi_n, hole_lo_n, hole_hi_n, m0, m1, m2, m3);
     walk = sweep_or4(walk, sweep_and4(greaterThan(hi_n, lo_n), greaterThan(holes_n, vec4(1.0))));
 #else
     if (orientation == 0.0) walk = bvec4(true);
 #endif
+    m1 *= 0.5;
+    m3 *= 0.5;
     // One loop takes the points that need the walk in turn: a CPU device runs a loop's body at
     // least once even when no pixel enters it, so four guarded walks, one per point, would cost
     // every pixel four passes of the walk.
@@ -421,24 +432,33 @@ void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, flo
     while (todo != 0u) {
         int k = findLSB(todo);
         todo &= todo - 1u;
-        vec2 s = sweep_coverage_pieces(vec2(xs[k], ys[k]), n, tol, reach);
-        i0[k] = s.x;
-        i1[k] = s.y;
+        vec4 s = sweep_coverage_pieces_split(vec2(xs[k], ys[k]), n, tol, reach);
+        m0[k] = s.x;
+        m1[k] = s.y;
+        m2[k] = s.z;
+        m3[k] = s.w;
     }
-    i0 = mix(i0, vec4(0.0), bad);
-    i1 = mix(i1, vec4(0.0), bad);
+    m0 = mix(m0, vec4(0.0), bad);
+    m1 = mix(m1, vec4(0.0), bad);
+    m2 = mix(m2, vec4(0.0), bad);
+    m3 = mix(m3, vec4(0.0), bad);
 }
 
-// sweep_coverage with its tolerance, sweep_tolerance(n), made once per sweep by the caller.
-vec2 sweep_coverage_tol(vec2 x, uint n, float tol)
+// sweep_coverage_split with its tolerance, sweep_tolerance(n), made once per sweep by the caller.
+vec4 sweep_coverage_split_tol(vec2 x, uint n, float tol)
 {
-    if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return vec2(0.0);
-    if (!(tol < 3.0e38)) return vec2(0.0);
-    return sweep_coverage_edges(x, n, tol, sweep_reach(n));
+    if (n < 3u || n > uint(SWEEP_MAX_VERTICES)) return vec4(0.0);
+    if (!(tol < 3.0e38)) return vec4(0.0);
+    return sweep_coverage_edges_split(x, n, tol, sweep_reach(n));
 }
+
+vec2 sweep_coverage_tol(vec2 x, uint n, float tol) { return sweep_fold(sweep_coverage_split_tol(x, n, tol)); }
+
+// The split moments: (∫ (1 − t), ∫ t) over T ∩ [0, 1/2] and over T ∩ [1/2, 1].
+vec4 sweep_coverage_split(vec2 x, uint n) { return sweep_coverage_split_tol(x, n, sweep_tolerance(n)); }
 
 // (i0, i1) = (∫_T (1 − t) dt, ∫_T t dt), T = { t in [0, 1] : x in P(t) }.
-vec2 sweep_coverage(vec2 x, uint n) { return sweep_coverage_tol(x, n, sweep_tolerance(n)); }
+vec2 sweep_coverage(vec2 x, uint n) { return sweep_fold(sweep_coverage_split(x, n)); }
 
 // (∫_u^v (1 − t) A dt, ∫_u^v t A dt).
 vec2 sweep_moments(vec3 coef, float u, float v)
@@ -486,6 +506,24 @@ vec2 sweep_weights_scaled(float phi_a, float phi_b, vec3 coef, float extent)
 vec2 sweep_weights(float phi_a, float phi_b, vec3 coef)
 {
     return sweep_weights_scaled(phi_a, phi_b, coef, 0.0);
+}
+
+// The weights (wa, wb) by which a record's split moments m give its deposit
+// c_a dot(wa, m) + c_b dot(wb, m): part SWEEP_PART_WHOLE, _START or _END (sweep.h).
+void sweep_record_weights(uint part, float omega_a, float omega_b, float omega_end, out vec4 wa,
+                          out vec4 wb)
+{
+    wa = wb = vec4(0.0);
+    if (part == SWEEP_PART_START) {
+        wa = vec4(0.0, 4.0 * omega_end, 4.0 * omega_a, -4.0 * (omega_end + omega_a));
+        wb = vec4(0.0, 0.0, -2.0 * omega_b, 4.0 * omega_b);
+    } else if (part == SWEEP_PART_END) {
+        wa = vec4(2.0 * omega_a, -4.0 * omega_a, -2.0 * omega_a, 4.0 * omega_a);
+        wb = vec4(0.0, 4.0 * omega_b, 4.0 * omega_end, -4.0 * (omega_b + omega_end));
+    } else {
+        wa = vec4(omega_a, -omega_a, 0.0, 0.0);
+        wb = vec4(0.0, omega_b, 0.0, 0.0);
+    }
 }
 
 // Sample sample_id's point in pixel `pixel` (offsets in [0, 1)²): one cell of a 2 × 2

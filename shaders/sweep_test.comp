@@ -1,4 +1,4 @@
-// GPU test of the sweep integral: one invocation per case evaluates sweep_coverage, or, with
+// GPU test of the sweep integral: one invocation per case evaluates sweep_coverage_split, or, with
 // push.four set, sweep_coverage_edges4 (edges turned by the sweep's orientation, as the compute
 // pass writes them) at its case's point and the three others of its group of four (k & ~3 ..
 // k | 3, on the same sweep), keeping its own point's result. Built twice: as is, and with
@@ -8,7 +8,7 @@
 //                                          P_b[i] = vertices[first + n + i]
 //   binding 1  readonly  uvec4 cases[]     { first, n, 0, 0 }
 //   binding 2  readonly  vec2  points[]    the point x of case k
-//   binding 3  writeonly vec2  results[]   (i0, i1) of case k
+//   binding 3  writeonly vec4  results[]   the split moments of case k
 //   push constant        uint  case_count, four
 #version 450
 #extension GL_GOOGLE_include_directive : require
@@ -20,7 +20,7 @@ layout(local_size_x = SWEEP_TEST_WORKGROUP_SIZE) in;
 layout(std430, binding = SWEEP_TEST_BINDING_VERTICES) readonly buffer Vertices { vec2 vertices[]; };
 layout(std430, binding = SWEEP_TEST_BINDING_CASES) readonly buffer Cases { uvec4 cases[]; };
 layout(std430, binding = SWEEP_TEST_BINDING_POINTS) readonly buffer Points { vec2 points[]; };
-layout(std430, binding = SWEEP_TEST_BINDING_RESULTS) writeonly buffer Results { vec2 results[]; };
+layout(std430, binding = SWEEP_TEST_BINDING_RESULTS) writeonly buffer Results { vec4 results[]; };
 layout(push_constant) uniform Push { uint case_count, four; } push;
 
 uint sweep_first;
@@ -42,10 +42,10 @@ void main()
     sweep_n = cases[k].y;
     sweep_turn = 0.0;
     if (push.four == 0u) {
-        results[k] = sweep_coverage(points[k], sweep_n);
+        results[k] = sweep_coverage_split(points[k], sweep_n);
         return;
     }
-    vec4 xs, ys, i0, i1;
+    vec4 xs, ys, m0, m1, m2, m3;
     uint group = k & ~3u;
     for (uint j = 0u; j < 4u; j++) {
         uint q = group + j < push.case_count && cases[group + j].xy == cases[k].xy ? group + j : k;
@@ -55,10 +55,11 @@ void main()
     uint n = sweep_n;
     float tol = sweep_tolerance(n);
     if (!(tol < 3.0e38)) {
-        results[k] = vec2(0.0);
+        results[k] = vec4(0.0);
         return;
     }
     sweep_turn = sweep_orientation(sweep_area_quadratic(n));
-    sweep_coverage_edges4(xs, ys, n, tol, sweep_reach(n), sweep_turn, i0, i1);
-    results[k] = vec2(i0[k & 3u], i1[k & 3u]);
+    sweep_coverage_edges4(xs, ys, n, tol, sweep_reach(n), sweep_turn, m0, m1, m2, m3);
+    uint j = k & 3u;
+    results[k] = vec4(m0[j], m1[j], m2[j], m3[j]);
 }

@@ -241,39 +241,21 @@ void write_edges(gpu_sweep rec, uint v)
     }
 }
 
-// Analytic sweep: weights from sweep.glsl, hull, and the singular sides' flat share. Each side
-// deposits half of the flux phi gives it, whichever way the record is drawn.
-void build_analytic(uint r, vec2 phi, inout gpu_sweep rec)
+// The edges and the hull of an analytic record (its g_pa, g_pb, weights and orientation set),
+// and the flat share of its singular parts (flux with no weight: share, per side). One place for
+// every kind of analytic record: a CPU device runs each copy of this for all the records of a
+// SIMD group when any one of them takes it.
+void sweep_hull_tail(uint r, vec2 share, vec2 rest, inout gpu_sweep rec)
 {
     uint v = rec.vertex_count;
-    if (phi == vec2(0.0)) { // both sides deposited elsewhere, or black
-        draws[r] = uvec4(0u, 0u, 0u, first_instance(r));
-        return;
-    }
-    if ((small_record(v) || still_record(v)) && build_exact(rec, v, 0.5 * phi)) {
-        draws[r] = uvec4(4u, 1u, 0u, first_instance(r));
-        return;
-    }
-    if (sub_pixel(v)) {
-        draws[r] = uvec4(fan_vertices(splat_pixel(rec, v, 0.5 * phi)), 1u, 0u, first_instance(r));
-        return;
-    }
-    vec3 coef = sweep_area_quadratic(v);
-    vec2 omega = sweep_weights_scaled(phi.x, phi.y, coef, sweep_extent(v));
-    rec.orientation = sweep_orientation(coef);
-    rec.colour_a.w = omega.x;
-    rec.colour_b.w = omega.y;
     write_edges(rec, v);
     uint h = build_hull(v, rec.hull_first);
-    bvec2 singular = bvec2(phi.x != 0.0 && omega.x == 0.0, phi.y != 0.0 && omega.y == 0.0);
-    if (any(singular)) {
-        vec2 share = vec2(singular.x ? 0.5 * phi.x : 0.0, singular.y ? 0.5 * phi.y : 0.0);
+    if (share != vec2(0.0)) { // each side's singular flux, spread; rest: its other flux
         vec2 ae = polygon_area_extent(rec.hull_first, h, true);
         if (h >= 3u && abs(ae.x) > GPU_SINGULAR_REL * ae.y * ae.y)
             rec.spread = share / abs(ae.x);
         else
-            h = splat_pixel(rec, v, share + vec2(singular.x ? 0.0 : 0.5 * phi.x,
-                                                 singular.y ? 0.0 : 0.5 * phi.y));
+            h = splat_pixel(rec, v, share + rest);
     }
     draws[r] = uvec4(fan_vertices(h), 1u, 0u, first_instance(r));
 }
@@ -310,7 +292,7 @@ void build_blend(uint r, vec2 phi, inout gpu_sweep rec)
 }
 
 // True when both sweeps of sample s of batch b (records s and s + 1) are small. They would
-// each deposit half of its polygon flat by exact pixel coverage (build_analytic); instead
+// each deposit half of its polygon flat by exact pixel coverage (build_sweep); instead
 // record s deposits all of it and record s + 1 none, so the polygon is covered once, over a
 // box of its own. Both records decide it alike.
 bool shares(gpu_batch b, uint s)
@@ -319,23 +301,125 @@ bool shares(gpu_batch b, uint s)
     return small_pair(slot, slot + v, v) && small_pair(slot + v, slot + 2u * v, v);
 }
 
-void build_sweep(uint r, gpu_batch b, uint j, inout gpu_sweep rec)
+// ---- a virtual black end joined to the sweep it extends ----------------------------------
+// The black start P_0 = 2 P_1 - P_2 lies as far before P_1 as P_2 lies after it, so the sweep
+// from P_0 to P_2 passes P_1 at t = 1/2 and is records 0 and 1 end to end: record 0 deposits
+// both through the split moments (sweep_record_weights, SWEEP_PART_START), over the hull of
+// P_0 and P_2, with one pass over its edges per pixel where two overlapping hulls took one
+// each; record 1 draws nothing. The same at the far end (records S - 1 and S, record S drawing,
+// SWEEP_PART_END), for S >= 3 (with 2 samples record 1 takes part in the start). Only where
+// both records are plain analytic sweeps, so every other case is built as it is alone.
+
+// What an analytic record is, found once per record with the tests that decide how it is
+// built (build_sweep), so that no test is made twice.
+struct sweep_plan {
+    vec2 phi;    // each side's share of its sample's flux, doubled: half, all or none (shares)
+    bool small;  // small_record or still_record: exact pixel coverage, where it has no focus
+    bool sub;    // sub_pixel: splatted
+};
+
+// The plan of record j of batch b; sets g_pa, g_pb and g_origin to the record's. Only a small
+// record shares a sample (shares), so the others' phi is their samples' flux.
+sweep_plan plan_sweep(gpu_batch b, uint j)
+{
+    sweep_plan p;
+    uint v = b.vertex_count, last = b.sample_count;
+    g_pa = b.plane_first + j * v;
+    g_pb = g_pa + v;
+    g_origin = plane_vertex(j > 0u ? g_pa : g_pb);
+    vec2 flux = vec2(j > 0u ? beam_colour(b.beam_first + j - 1u).a : 0.0,
+                     j < last ? beam_colour(b.beam_first + j).a : 0.0);
+    bool small = small_record(v);
+    vec2 w = vec2(0.5);
+    if (small)
+        w = vec2(j > 0u && shares(b, j - 1u) ? 0.0 : 0.5, j < last && shares(b, j) ? 1.0 : 0.5);
+    p.phi = 2.0 * w * flux;
+    p.small = small || still_record(v);
+    p.sub = sub_pixel(v);
+    return p;
+}
+
+// Whether a record with plan p would be drawn over its hull with edges, and so may join: a
+// joined record's parts all are.
+bool joinable(sweep_plan p) { return p.phi != vec2(0.0) && !p.small && !p.sub; }
+
+// A sweep record (analytic or blend) from its plan p (analytic mode only): joined, deposited
+// by its partner, or on its own. Every analytic one that keeps its hull takes the same code
+// after its vertices are chosen: a CPU device runs each copy of a branch's code for all the
+// records of a SIMD group when any one of them takes it.
+void build_sweep(uint r, gpu_batch b, uint j, sweep_plan p, inout gpu_sweep rec)
 {
     uint v = b.vertex_count, last = b.sample_count;
-    g_pa = rec.poly_a = b.plane_first + j * v;
-    g_pb = rec.poly_b = g_pa + v;
-    g_origin = rec.origin = plane_vertex(j > 0u ? g_pa : g_pb);
-    vec4 a = j > 0u ? beam_colour(b.beam_first + j - 1u) : vec4(0.0);
-    vec4 c = j < last ? beam_colour(b.beam_first + j) : vec4(0.0);
-    rec.colour_a = vec4(a.rgb, 0.0);
-    rec.colour_b = vec4(c.rgb, 0.0);
-    if (pc.mode == GPU_MODE_BLEND) {
-        build_blend(r, vec2(a.a, c.a), rec);
+    // The pair of records a black end and its sweep would join: (0, 1) or (S - 1, S). Both
+    // decide alike: each tests the other (a few passes over its vertices) and itself.
+    uint pair = j <= 1u ? 0u : last - 1u, mate = j == pair ? pair + 1u : pair;
+    bool ends = j <= 1u ? last >= 2u : last >= 3u && j + 1u >= last;
+    bool joined = pc.mode == GPU_MODE_ANALYTIC && ends && joinable(p) &&
+                  joinable(plan_sweep(b, mate));
+    if (joined && (pair == 0u ? j == 1u : j == pair)) {
+        draws[r] = uvec4(0u, 0u, 0u, first_instance(r)); // the sweep, in its black end's record
         return;
     }
-    // Each side's share of its sample's flux: half, or all or none where the sample shares.
-    vec2 w = vec2(j > 0u && shares(b, j - 1u) ? 0.0 : 0.5, j < last && shares(b, j) ? 1.0 : 0.5);
-    build_analytic(r, 2.0 * w * vec2(a.a, c.a), rec);
+    bool start = pair == 0u;
+    // The joined record runs from P_0 to P_2 (or P_{S-1} to P_{S+1}), its origin on the real
+    // sample between them; its colours are the sweep's two samples.
+    uint first_slot = joined ? (start ? 0u : last - 1u) : j;
+    g_pa = rec.poly_a = b.plane_first + first_slot * v;
+    g_pb = rec.poly_b = g_pa + (joined ? 2u : 1u) * v;
+    g_origin = rec.origin = plane_vertex(joined ? g_pa + v : j > 0u ? g_pa : g_pb);
+    uint beam = joined ? b.beam_first + (start ? 0u : last - 2u) : b.beam_first + j - 1u;
+    vec4 a = joined || j > 0u ? beam_colour(beam) : vec4(0.0);
+    vec4 c = joined || j < last ? beam_colour(beam + 1u) : vec4(0.0);
+    rec.colour_a = vec4(a.rgb, 0.0);
+    rec.colour_b = vec4(c.rgb, 0.0);
+    if (!joined) {
+        if (pc.mode == GPU_MODE_BLEND) {
+            build_blend(r, vec2(a.a, c.a), rec);
+            return;
+        }
+        // Each side deposits half of the flux phi gives it, whichever way it is drawn.
+        if (p.phi == vec2(0.0)) { // both sides deposited elsewhere, or black
+            draws[r] = uvec4(0u, 0u, 0u, first_instance(r));
+            return;
+        }
+        if (p.small && build_exact(rec, v, 0.5 * p.phi)) {
+            draws[r] = uvec4(4u, 1u, 0u, first_instance(r));
+            return;
+        }
+        if (p.sub) {
+            draws[r] = uvec4(fan_vertices(splat_pixel(rec, v, 0.5 * p.phi)), 1u, 0u,
+                             first_instance(r));
+            return;
+        }
+    }
+    vec3 coef = sweep_area_quadratic(v);
+    float ext = sweep_extent(v);
+    rec.orientation = sweep_orientation(coef);
+    // A joined record's parts have the areas A(t/2) (the first) and A((1 + t)/2) of its own
+    // A(u), u in [0, 1]: the sweep's weights, and the black end's for its one sample.
+    vec3 first = vec3(coef.x, 0.5 * coef.y, 0.25 * coef.z);
+    vec3 second = vec3(coef.x + 0.5 * coef.y + 0.25 * coef.z, 0.5 * (coef.y + coef.z),
+                       0.25 * coef.z);
+    vec2 phi = joined ? vec2(a.a, c.a) : p.phi;
+    vec2 omega = sweep_weights_scaled(phi.x, phi.y, !joined ? coef : start ? second : first, ext);
+    float omega_end = 0.0, end_flux = 0.0;
+    vec2 end_side = start ? vec2(1.0, 0.0) : vec2(0.0, 1.0);
+    if (joined) {
+        end_flux = start ? a.a : c.a;
+        vec2 e = sweep_weights_scaled(end_flux * end_side.y, end_flux * end_side.x,
+                                      start ? first : second, ext);
+        omega_end = start ? e.y : e.x;
+    }
+    // The flux of the singular parts (a focus), spread over the hull, and of the others.
+    vec2 share = 0.5 * (vec2(omega.x == 0.0 ? phi.x : 0.0, omega.y == 0.0 ? phi.y : 0.0) +
+                        end_side * (omega_end == 0.0 ? end_flux : 0.0));
+    vec2 rest = 0.5 * (phi + end_side * end_flux) - share;
+    // w: whether a side has a weight at all (the fragment's test)
+    rec.colour_a.w = omega.x + end_side.x * omega_end;
+    rec.colour_b.w = omega.y + end_side.y * omega_end;
+    sweep_record_weights(!joined ? SWEEP_PART_WHOLE : start ? SWEEP_PART_START : SWEEP_PART_END,
+                         omega.x, omega.y, omega_end, rec.weight_a, rec.weight_b);
+    sweep_hull_tail(r, share, rest, rec);
 }
 
 // Replaces a jittered record's convex, counter-clockwise hull of h points by the smallest
@@ -422,6 +506,8 @@ void main()
     if (r >= pc.sweep_count) return;
     gpu_batch b = batch_record(find_batch(r));
     uint j = r - b.sweep_first, v = b.vertex_count;
+    bool flat_polygon = pc.mode == GPU_MODE_DISCRETE || b.sample_count == 1u ||
+                (pc.mode == GPU_MODE_ANALYTIC && v > GPU_SWEEP_MAX_VERTICES);
     gpu_sweep rec;
     rec.colour_a = rec.colour_b = vec4(0.0);
     rec.spread = vec2(0.0);
@@ -430,12 +516,13 @@ void main()
     rec.hull_first = b.hull_first + j * max(2u * v, 4u);
     rec.exact = 0u;
     rec.orientation = 0.0;
-    bool flat_polygon = pc.mode == GPU_MODE_DISCRETE || b.sample_count == 1u ||
-                (pc.mode == GPU_MODE_ANALYTIC && v > GPU_SWEEP_MAX_VERTICES);
+    rec.weight_a = rec.weight_b = vec4(0.0);
     if (flat_polygon)
         build_flat(r, b, b.sample_count == 1u ? 0u : j, rec);
     else
-        build_sweep(r, b, j, rec);
+        build_sweep(r, b, j, pc.mode == GPU_MODE_ANALYTIC ? plan_sweep(b, j)
+                                                          : sweep_plan(vec2(0.0), false, false),
+                    rec);
     uint fan = draws[r].x;
     rec.hull_count = rec.kind != GPU_SWEEP_POLY ? fan : 0u;
     if (jittered_record(rec) && rec.hull_count >= 3u) {

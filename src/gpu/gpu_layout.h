@@ -43,7 +43,7 @@
 #define GPU_BINDING_PLANE_TEXELS 13  /* the plane vertices, RG32F: one texel per vec2 */
 #define GPU_BINDING_HULL_TEXELS 14   /* the hulls, RG32F: one texel per vec2 */
 /* Records as RGBA32UI texels, floats by their bits (a float texel format need not keep the
- * bits of a uint): gpu_sweep in 5 texels, gpu_batch in 2, gpu_vertex in 1; gpu_beam, all
+ * bits of a uint): gpu_sweep in 7 texels, gpu_batch in 2, gpu_vertex in 1; gpu_beam, all
  * floats, as 2 RGBA32F texels. */
 #define GPU_BINDING_SWEEP_TEXELS 15
 #define GPU_BINDING_BATCH_TEXELS 16
@@ -152,13 +152,15 @@ GPU_STRUCT_BEGIN(gpu_batch)
 GPU_STRUCT_END(gpu_batch)
 
 /* One draw: a sweep between polygons a and b, or a flat polygon. The fragment deposits
- *   HULL: c_a (w_a i0 + f_a) + c_b (w_b i1 + f_b),  (i0, i1) = sweep_coverage (when w ≠ 0)
+ *   HULL: c_a (W_a · m + f_a) + c_b (W_b · m + f_b),  m = sweep_coverage_split (when w ≠ 0):
+ *         one sweep (W_a · m = w_a i0, W_b · m = w_b i1), or a virtual black end and the
+ *         sweep it extends, joined (sweep_record_weights)
  *   POLY: c_a w_a (1 − t) + c_b w_b t               over polygon lerp(a, b, t) (exact: times
  *         |lerp(a, b, t) ∩ pixel| / |pixel|, drawn over the polygon's box grown by
  *         GPU_BOX_GROWTH pixels)
  *   EXACT: (c_a w_a |a ∩ pixel| + c_b w_b |b ∩ pixel|) / |pixel|, over the hull (the box of
  *          a ∪ b grown by GPU_BOX_GROWTH pixels, so every pixel that meets a or b is shaded)
- * where c is colour.rgb, w is colour.w and f = spread. */
+ * where c is colour.rgb, w is colour.w, W is weight and f = spread. */
 GPU_STRUCT_BEGIN(gpu_sweep)
     GPU_VEC4(colour_a);    /* rgb: sample a's colour per unit luminous flux; w: its weight */
     GPU_VEC4(colour_b);
@@ -172,6 +174,8 @@ GPU_STRUCT_BEGIN(gpu_sweep)
     GPU_UINT(hull_count);
     GPU_UINT(exact);       /* POLY: 1 = drawn over its grown box, times its exact pixel coverage */
     GPU_FLOAT(orientation); /* HULL with edges: sweep_orientation, by which the edges are turned */
+    GPU_VEC4(weight_a);    /* HULL: the weights of c_a on the split moments (sweep_record_weights) */
+    GPU_VEC4(weight_b);
 GPU_STRUCT_END(gpu_sweep)
 
 /* Push constants shared by every stage (≤ 128 bytes, the guaranteed minimum). */
@@ -196,7 +200,7 @@ GPU_STRUCT_END(gpu_push)
 _Static_assert(sizeof(gpu_vertex) == 16, "gpu_vertex must match std430");
 _Static_assert(sizeof(gpu_beam) == 32, "gpu_beam must match std430");
 _Static_assert(sizeof(gpu_batch) == 32, "gpu_batch must match std430");
-_Static_assert(sizeof(gpu_sweep) == 80, "gpu_sweep must match std430 (and 5 texels)");
+_Static_assert(sizeof(gpu_sweep) == 112, "gpu_sweep must match std430 (and 7 texels)");
 _Static_assert(sizeof(gpu_push) == 116, "gpu_push must match std430");
 #endif
 

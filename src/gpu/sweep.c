@@ -140,11 +140,20 @@ static void sweep_test_edge(const double c[3], const double r[2], double mid, do
     *next = min2(*next, sweep_root_after(r, t1));
 }
 
-void sweep_coverage_pieces(const double x[2], const sweep_edge *edges, int n, double *i0,
-                           double *i1)
+/* Adds ∫ dt and ∫ t dt over [u, v] to m[0] and m[1], and over [u, v] ∩ [½, 1] to m[2] and
+ * m[3]: nothing where the interval is empty (or a bound is not a number), with no test. */
+static void sweep_interval_split(double u, double v, double m[4])
 {
-    double s0 = 0.0, s1 = 0.0;
-    *i0 = *i1 = 0.0;
+    double len = max2(v - u, 0.0), w = max2(u, 0.5), late = max2(v - w, 0.0);
+    m[0] += len;
+    m[1] += 0.5 * len * (u + v);
+    m[2] += late;
+    m[3] += 0.5 * late * (w + v);
+}
+
+void sweep_coverage_pieces_split(const double x[2], const sweep_edge *edges, int n, double m[4])
+{
+    m[0] = m[1] = m[2] = m[3] = 0.0;
     if (n < 3 || n > SWEEP_MAX_VERTICES) return;
     /* Walk [0, 1] piece by piece: one pass over the edges tests the piece [t0, t1] at its
      * midpoint and finds the next breakpoint after t1 (the smallest edge root beyond it).
@@ -160,18 +169,20 @@ void sweep_coverage_pieces(const double x[2], const sweep_edge *edges, int n, do
             sweep_roots(c, r);
             sweep_test_edge(c, r, mid, t1, &pos, &neg, &next);
         }
-        if (pos != neg && t1 > t0) {
-            /* ∫_t0^t1 t dt = (t1 − t0)(t0 + t1)/2, and ∫ (1 − t) dt is the rest of the length. */
-            double len = t1 - t0, m1 = len * mid;
-            s0 += len - m1;
-            s1 += m1;
-        }
+        if (pos != neg && t1 > t0) sweep_interval_split(t0, t1, m);
         if (t1 >= 1.0) break;
         t0 = t1;
         t1 = next;
     }
-    *i0 = s0;
-    *i1 = s1;
+}
+
+void sweep_coverage_pieces(const double x[2], const sweep_edge *edges, int n, double *i0,
+                           double *i1)
+{
+    double m[4];
+    sweep_coverage_pieces_split(x, edges, n, m);
+    *i0 = m[0] - m[1];
+    *i1 = m[1];
 }
 
 /* The part of [0, 1] one edge allows for one orientation, given which of its pieces [0, r1],
@@ -193,28 +204,12 @@ static void sweep_allow(int a0, int a1, int a2, double r1, double r2, double *lo
     *hi = min2(*hi, h);
 }
 
-/* (∫ (1 − t) dt, ∫ t dt) over [u, v], or zeros when it is empty. */
-static void sweep_interval_moments(double u, double v, double m[2])
+/* sweep_interval_split of [lo, hi] less the hole (h0, h1): without one, hole is (2, 2), which
+ * leaves [lo, hi] whole and the second piece empty. */
+static void sweep_span_split(double lo, double hi, const double hole[2], double m[4])
 {
-    m[0] = m[1] = 0.0;
-    if (!(v > u)) return;
-    double len = v - u, m1 = len * 0.5 * (u + v);
-    m[0] = len - m1;
-    m[1] = m1;
-}
-
-/* The moments of [lo, hi] less the hole (h0, h1) when holes is 1. */
-static void sweep_span_moments(double lo, double hi, const double hole[2], int holes, double m[2])
-{
-    if (holes == 0) {
-        sweep_interval_moments(lo, hi, m);
-        return;
-    }
-    double m0[2], m1[2];
-    sweep_interval_moments(lo, min2(hi, hole[0]), m0);
-    sweep_interval_moments(max2(lo, hole[1]), hi, m1);
-    m[0] = m0[0] + m1[0];
-    m[1] = m0[1] + m1[1];
+    sweep_interval_split(lo, min2(hi, hole[0]), m);
+    sweep_interval_split(max2(lo, hole[1]), hi, m);
 }
 
 /* Whether the edge's quadratic is > 0 on each of its three pieces: the sign just after 0 is
@@ -227,10 +222,9 @@ static void sweep_piece_signs(const double c[3], int in_u, int in_v, int pos[3])
     pos[2] = in_u && in_v ? pos[0] : pos[1];
 }
 
-void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, double *i0,
-                          double *i1)
+void sweep_coverage_edges_split(const double x[2], const sweep_edge *edges, int n, double m[4])
 {
-    *i0 = *i1 = 0.0;
+    m[0] = m[1] = m[2] = m[3] = 0.0;
     if (n < 3 || n > SWEEP_MAX_VERTICES || !isfinite(x[0]) || !isfinite(x[1])) return;
     /* T = T+ ∪ T−: the t where every live edge function is > 0 (CCW), or every one <= 0
      * (CW; the two meet only at roots). Each edge allows an interval of t per orientation, or
@@ -261,14 +255,20 @@ void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, dou
     /* More than one hole in T+ or T− (rare: x near several edges of a turning polygon):
      * the general walk over all roots. */
     if (holes_p > 1 || holes_n > 1) {
-        sweep_coverage_pieces(x, edges, n, i0, i1);
+        sweep_coverage_pieces_split(x, edges, n, m);
         return;
     }
-    double mp[2], mn[2];
-    sweep_span_moments(lo_p, hi_p, hole_p, holes_p, mp);
-    sweep_span_moments(lo_n, hi_n, hole_n, holes_n, mn);
-    *i0 = mp[0] + mn[0];
-    *i1 = mp[1] + mn[1];
+    sweep_span_split(lo_p, hi_p, hole_p, m);
+    sweep_span_split(lo_n, hi_n, hole_n, m);
+}
+
+void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, double *i0,
+                          double *i1)
+{
+    double m[4];
+    sweep_coverage_edges_split(x, edges, n, m);
+    *i0 = m[0] - m[1];
+    *i1 = m[1];
 }
 
 void sweep_edges_build(const double (*pa)[2], const double (*pb)[2], int n, double tol,
@@ -279,15 +279,30 @@ void sweep_edges_build(const double (*pa)[2], const double (*pb)[2], int n, doub
     for (int i = 0; i < n; i++) sweep_edge_affine(pa, pb, n, i, tol, reach, &edges[i]);
 }
 
-void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
-                        double tol, double *i0, double *i1)
+void sweep_coverage_split_tol(const double x[2], const double (*pa)[2], const double (*pb)[2],
+                              int n, double tol, double m[4])
 {
-    *i0 = *i1 = 0.0;
+    m[0] = m[1] = m[2] = m[3] = 0.0;
     if (n < 3 || n > SWEEP_MAX_VERTICES) return;
     if (!isfinite(tol)) return;
     sweep_edge edges[SWEEP_MAX_VERTICES];
     sweep_edges_build(pa, pb, n, tol, edges);
-    sweep_coverage_edges(x, edges, n, i0, i1);
+    sweep_coverage_edges_split(x, edges, n, m);
+}
+
+void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                        double tol, double *i0, double *i1)
+{
+    double m[4];
+    sweep_coverage_split_tol(x, pa, pb, n, tol, m);
+    *i0 = m[0] - m[1];
+    *i1 = m[1];
+}
+
+void sweep_coverage_split(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                          double m[4])
+{
+    sweep_coverage_split_tol(x, pa, pb, n, sweep_tolerance(pa, pb, n), m);
 }
 
 void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
@@ -362,6 +377,36 @@ int sweep_weights(double phi_a, double phi_b, const double coef[3], double *omeg
                   double *omega_b)
 {
     return sweep_weights_scaled(phi_a, phi_b, coef, 0.0, omega_a, omega_b);
+}
+
+void sweep_record_weights(int part, double omega_a, double omega_b, double omega_end,
+                          double wa[4], double wb[4])
+{
+    /* In the moments of each part's own parameter: the first half's t' = 2t, dt' = 2 dt,
+     * gives ∫ t' dt' = 4 (m1 − m3) and ∫ (1 − t') dt' = 2 (m0 − m2) − 4 (m1 − m3); the second
+     * half's t' = 2t − 1 gives ∫ t' dt' = 4 m3 − 2 m2 and ∫ (1 − t') dt' = 4 (m2 − m3). */
+    for (int k = 0; k < 4; k++) wa[k] = wb[k] = 0.0;
+    if (part == SWEEP_PART_START) {
+        /* the black end (its sample, c_a, on its side b) then the sweep */
+        wa[1] = 4.0 * omega_end;
+        wa[2] = 4.0 * omega_a;
+        wa[3] = -4.0 * (omega_end + omega_a);
+        wb[2] = -2.0 * omega_b;
+        wb[3] = 4.0 * omega_b;
+    } else if (part == SWEEP_PART_END) {
+        /* the sweep then the black end (its sample, c_b, on its side a) */
+        wa[0] = 2.0 * omega_a;
+        wa[1] = -4.0 * omega_a;
+        wa[2] = -2.0 * omega_a;
+        wa[3] = 4.0 * omega_a;
+        wb[1] = 4.0 * omega_b;
+        wb[2] = 4.0 * omega_end;
+        wb[3] = -4.0 * (omega_b + omega_end);
+    } else {
+        wa[0] = omega_a; /* ω_a ∫ (1 − t) = ω_a (m0 − m1) */
+        wa[1] = -omega_a;
+        wb[1] = omega_b;
+    }
 }
 
 int sweep_point_in_polygon(const double x[2], const double (*p)[2], int n)
@@ -442,11 +487,11 @@ double sweep_polygon_box_area(const double (*p)[2], int n, const double lo[2], c
     return area < INFINITY ? area : 0.0;
 }
 
-void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
-                          long steps, double *i0, double *i1)
+void sweep_coverage_brute_split(const double x[2], const double (*pa)[2], const double (*pb)[2],
+                                int n, long steps, double m[4])
 {
-    double p[SWEEP_MAX_VERTICES][2], s0 = 0.0, s1 = 0.0;
-    *i0 = *i1 = 0.0;
+    double p[SWEEP_MAX_VERTICES][2];
+    m[0] = m[1] = m[2] = m[3] = 0.0;
     if (n < 1 || n > SWEEP_MAX_VERTICES || steps < 1) return;
     for (long k = 0; k < steps; k++) {
         double t = (k + 0.5) / (double)steps;
@@ -455,11 +500,23 @@ void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double
             p[i][1] = (1.0 - t) * pa[i][1] + t * pb[i][1];
         }
         if (!sweep_point_in_polygon(x, (const double (*)[2])p, n)) continue;
-        s0 += 1.0 - t;
-        s1 += t;
+        m[0] += 1.0;
+        m[1] += t;
+        if (2 * k >= steps) {
+            m[2] += 1.0;
+            m[3] += t;
+        }
     }
-    *i0 = s0 / (double)steps;
-    *i1 = s1 / (double)steps;
+    for (int k = 0; k < 4; k++) m[k] /= (double)steps;
+}
+
+void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                          long steps, double *i0, double *i1)
+{
+    double m[4];
+    sweep_coverage_brute_split(x, pa, pb, n, steps, m);
+    *i0 = m[0] - m[1];
+    *i1 = m[1];
 }
 
 /* Lexicographic order (x, then y) for the monotone chain. */

@@ -102,9 +102,16 @@ int sweep_weights(double phi_a, double phi_b, const double coef[3], double *omeg
  * edge's tangency to x), measured by tests/gpu/test_sweep_gpu.c on float-rounded inputs. */
 void sweep_coverage(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
                     double *i0, double *i1);
+/* The split moments of a sweep at x: m[0] = ∫_T dt, m[1] = ∫_T t dt, and m[2], m[3] the same
+ * over T ∩ [½, 1], so that i0 = m[0] − m[1] and i1 = m[1] (sweep_coverage). A record that joins two sweeps end to end (a virtual black end and the
+ * sweep it extends, sweep_record_weights) deposits through them. */
+void sweep_coverage_split(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
+                          double m[4]);
 /* The length below which an edge counts as degenerate: SWEEP_COINCIDENT_REL · sweep_extent. */
 double sweep_tolerance(const double (*pa)[2], const double (*pb)[2], int n);
 /* sweep_coverage with tol = sweep_tolerance(pa, pb, n) made by the caller, once per sweep. */
+void sweep_coverage_split_tol(const double x[2], const double (*pa)[2], const double (*pb)[2],
+                              int n, double tol, double m[4]);
 void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
                         double tol, double *i0, double *i1);
 
@@ -143,18 +150,25 @@ void sweep_edges_build(const double (*pa)[2], const double (*pb)[2], int n, doub
  * no arrays, no recursion — the GPU form. A NaN or infinite x gives (0, 0). */
 void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, double *i0,
                           double *i1);
+/* sweep_coverage_edges giving the split moments (sweep_coverage_split). */
+void sweep_coverage_edges_split(const double x[2], const sweep_edge *edges, int n, double m[4]);
 /* The general form of sweep_coverage_edges: [0, 1] cut at the roots in (0, 1) of all edge
  * functions, each piece tested at its midpoint (inside iff the edges that are not zero there
  * all have one sign). At most 2n + 2 passes over the n edges (R + 2 for R edge roots in
  * (0, 1)). Equal to sweep_coverage_edges but at points where an edge function is exactly 0. */
 void sweep_coverage_pieces(const double x[2], const sweep_edge *edges, int n, double *i0,
                            double *i1);
+void sweep_coverage_pieces_split(const double x[2], const sweep_edge *edges, int n, double m[4]);
 
 /* The reference for tests: the midpoint rule over t with `steps` samples, each a
  * point-in-polygon test (sweep_point_in_polygon) of x against P(t). Error ≤ (number of
  * boundaries of T) / steps, plus none for x inside or outside P(t) at every t. */
 void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
                           long steps, double *i0, double *i1);
+
+/* sweep_coverage_brute giving the split moments (steps even, so that no step straddles ½). */
+void sweep_coverage_brute_split(const double x[2], const double (*pa)[2], const double (*pb)[2],
+                                int n, long steps, double m[4]);
 
 /* Convex hull of the 2n vertices of P_a ∪ P_b (Andrew's monotone chain), CCW from the lowest-x
  * (then lowest-y) point, collinear and repeated points removed. `out` must hold 2n points.
@@ -171,6 +185,25 @@ int sweep_hull(const double (*pa)[2], const double (*pb)[2], int n, double (*out
  * by a pixel's half-width along its axes, two triangles instead of the hull's fan of h − 2 thin
  * ones (sweeps.comp, enclose_hull). */
 int sweep_hull_rectangle(const double (*hull)[2], int h, double (*out)[2]);
+
+/* The parts a draw record is made of (sweep_record_weights). */
+#define SWEEP_PART_WHOLE 0 /* one sweep, P_a to P_b */
+#define SWEEP_PART_START 1 /* the virtual black start P_0 = 2P_1 − P_2 and the sweep P_1 to P_2 */
+#define SWEEP_PART_END 2   /* the sweep P_{S−1} to P_S and the virtual black end 2P_S − P_{S−1} */
+
+/* The weights wa, wb by which a record's split moments m at x (sweep_coverage_split) give its
+ * deposit c_a (wa · m) + c_b (wb · m).
+ *   WHOLE: c_a ω_a i0 + c_b ω_b i1, the sweep of ω_a, ω_b (omega_end unused).
+ *   START: the record sweeps from P_0 to P_2, which passes P_1 at t = ½, since the black end
+ *          is P_1 − P_2 beyond it; its first half is the black end (P_0 to P_1, weight
+ *          omega_end on P_1's side, whose colour is c_a), its second the sweep P_1 to P_2
+ *          (ω_a on c_a, ω_b on c_b), each in its own parameter.
+ *   END:   the record sweeps from P_{S−1} to the black end; its first half is the sweep
+ *          (ω_a on c_a = P_{S−1}'s colour, ω_b on c_b = P_S's), its second the black end
+ *          (omega_end on P_S's side, colour c_b).
+ * So one record deposits exactly what the two sweeps would, with one pass over its edges. */
+void sweep_record_weights(int part, double omega_a, double omega_b, double omega_end,
+                          double wa[4], double wb[4]);
 
 /* Crossing-number point-in-polygon test (any simple polygon, either orientation; boundary
  * points follow the half-open rule). 1 inside, 0 outside. For discrete (flat) mode: the

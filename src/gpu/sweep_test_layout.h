@@ -5,13 +5,13 @@
  *                                          its P_b follows at vertices[first + n .. first + 2n − 1]
  *   binding 1  readonly  uvec4 cases[]     { first, n, 0, 0 } per case
  *   binding 2  readonly  vec2  points[]    the plane point x of case k
- *   binding 3  writeonly vec2  results[]   (i0, i1) = sweep_coverage(x, n) of case k
+ *   binding 3  writeonly vec4  results[]   sweep_coverage_split(x, n) of case k
  *   push constant        uint  case_count  cases k >= case_count are not written
  *                        uint  four        0: sweep_coverage; 1: sweep_coverage_edges4 at the
  *                                          points of k's group of four (k & ~3 .. k | 3)
  *
  * Dispatch ceil(case_count / SWEEP_TEST_WORKGROUP_SIZE) workgroups; compare against
- * sweep_coverage() from src/gpu/sweep.h, remembering the shader works in float. */
+ * sweep_coverage_split() from src/gpu/sweep.h, remembering the shader works in float. */
 #ifndef CAUSTICS_SWEEP_TEST_LAYOUT_H
 #define CAUSTICS_SWEEP_TEST_LAYOUT_H
 

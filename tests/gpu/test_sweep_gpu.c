@@ -184,21 +184,27 @@ static int compare_doubles(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* How far apart two results for one point are. */
-static double apart(const float a[2], const float b[2])
+/* How far apart two results (split moments) for one point are. */
+static double apart(const float a[4], const float b[4])
 {
-    return fmax(fabs(a[0] - b[0]), fabs(a[1] - b[1]));
+    double most = 0.0;
+    for (int c = 0; c < 4; c++)
+        most = fmax(most, fabs(a[c] - b[c]));
+    return most;
 }
 
 static void compare(const char *what, int count, const float (*points)[2],
-                    const float (*results)[2], const sweep_case *rounded)
+                    const float (*results)[4], const sweep_case *rounded)
 {
     double *err = malloc(sizeof(double) * (size_t)count);
     for (int k = 0; k < count; k++) {
-        double x[2] = {points[k][0], points[k][1]}, i0, i1;
-        sweep_coverage(x, CONST2(rounded[k].a), CONST2(rounded[k].b), rounded[k].n, &i0, &i1);
-        err[k] = fmax(fabs(i0 - results[k][0]), fabs(i1 - results[k][1]));
-        CHECK(isfinite(results[k][0]) && isfinite(results[k][1]));
+        double x[2] = {points[k][0], points[k][1]}, m[4];
+        sweep_coverage_split(x, CONST2(rounded[k].a), CONST2(rounded[k].b), rounded[k].n, m);
+        err[k] = 0.0;
+        for (int c = 0; c < 4; c++) {
+            err[k] = fmax(err[k], fabs(m[c] - results[k][c]));
+            CHECK(isfinite(results[k][c]));
+        }
     }
     qsort(err, (size_t)count, sizeof err[0], compare_doubles);
     printf("%s on the GPU vs the C twin over %d points: median %.3g, 99%% %.3g, max %.3g\n",
@@ -221,7 +227,7 @@ int main(void)
     VkDeviceSize sizes[4] = {
         sizeof(float) * 2 * 2 * SWEEP_MAX_VERTICES * KIND_COUNT * CASES_PER_KIND, /* vertices */
         sizeof(uint32_t) * 4 * CASE_COUNT, sizeof(float) * 2 * CASE_COUNT,
-        sizeof(float) * 2 * CASE_COUNT};
+        sizeof(float) * 4 * CASE_COUNT};
     sweep_case *rounded = malloc(sizeof *rounded * CASE_COUNT);
     CHECK(rounded != NULL);
     if (rounded && make_layouts(&ctx, &g, &d) == CX_OK &&
@@ -232,10 +238,10 @@ int main(void)
         make_buffers(&ctx, &g, sizes, &d) == CX_OK) {
         int count = fill_cases(g.buffers[0].mapped, g.buffers[1].mapped, g.buffers[2].mapped,
                                rounded);
-        float(*one)[2] = malloc(sizeof *one * (size_t)count);
+        float(*one)[4] = malloc(sizeof *one * (size_t)count);
         CHECK(one != NULL);
         if (one && run(&ctx, &g, g.pipeline, (uint32_t)count, 0, &d) == CX_OK) {
-            compare("sweep_coverage", count, g.buffers[2].mapped, g.buffers[3].mapped, rounded);
+            compare("sweep_coverage_split", count, g.buffers[2].mapped, g.buffers[3].mapped, rounded);
             memcpy(one, g.buffers[3].mapped, sizeof *one * (size_t)count);
         }
         /* The four-point form (the fragment shader's, caustic.frag) against the twin, and
@@ -245,7 +251,7 @@ int main(void)
          * at t = 1) the other way for a few 1e-6 of t; those that flip take the general walk. */
         if (one && d.status == CX_OK &&
             run(&ctx, &g, g.pipeline, (uint32_t)count, 1, &d) == CX_OK) {
-            const float(*four)[2] = g.buffers[3].mapped;
+            const float(*four)[4] = g.buffers[3].mapped;
             compare("sweep_coverage_edges4", count, g.buffers[2].mapped, four, rounded);
             double most[2] = {0.0, 0.0};
             int flipping = 0;
@@ -267,7 +273,7 @@ int main(void)
         /* The form that tests both orientations (for the sweeps that flip), on every sweep. */
         if (one && d.status == CX_OK &&
             run(&ctx, &g, g.pipeline_both, (uint32_t)count, 1, &d) == CX_OK) {
-            const float(*both)[2] = g.buffers[3].mapped;
+            const float(*both)[4] = g.buffers[3].mapped;
             compare("sweep_coverage_edges4, both orientations", count, g.buffers[2].mapped, both,
                     rounded);
             double most = 0.0;

@@ -55,6 +55,98 @@ static void test_coverage_brute(void)
     CHECK(cases >= 1000);
 }
 
+/* The split moments (each half of [0, 1] on its own) against the brute force, which splits
+ * its steps the same way. */
+static void test_split_brute(void)
+{
+    int cases = 0, fails = 0;
+    for (int kind = 0; kind < KIND_COUNT; kind++)
+        for (int r = 0; r < 12; r++) {
+            sweep_case s;
+            make_case(&s, (sweep_kind)kind);
+            for (int k = 0; k < 5; k++) {
+                double x[2], m[4], b[4], i0, i1;
+                pick_point(&s, k, x);
+                sweep_coverage_split(x, CONST2(s.a), CONST2(s.b), s.n, m);
+                sweep_coverage_brute_split(x, CONST2(s.a), CONST2(s.b), s.n, BRUTE_STEPS, b);
+                sweep_coverage(x, CONST2(s.a), CONST2(s.b), s.n, &i0, &i1);
+                int ok = i0 == m[0] - m[1] && i1 == m[1];
+                for (int c = 0; c < 4; c++) ok = ok && near_cover(m[c], b[c]);
+                cases++;
+                if (ok) continue;
+                fails++;
+                fprintf(stderr, "split %s n=%d x=(%g, %g): (%.9f %.9f %.9f %.9f) brute (%.9f %.9f "
+                        "%.9f %.9f)\n", kind_names[kind], s.n, x[0], x[1], m[0], m[1], m[2], m[3],
+                        b[0], b[1], b[2], b[3]);
+            }
+        }
+    printf("split moments vs brute force: %d cases\n", cases);
+    CHECK(fails == 0);
+    CHECK(cases >= 500);
+}
+
+/* One record for a virtual black end and the sweep it extends (SWEEP_PART_START, _END)
+ * deposits, colour by colour, what the two sweeps deposit apart. */
+static void test_merged_records(void)
+{
+    int points = 0, fails = 0, inside = 0;
+    double worst = 0.0;
+    for (int kind = 0; kind < KIND_COUNT; kind++)
+        for (int r = 0; r < 8; r++) {
+            sweep_case s;
+            make_case(&s, (sweep_kind)kind);
+            int n = s.n, start = r % 2 == 0;
+            /* The sweep P_1 → P_2 is s; the black end is extrapolated vertex by vertex, before
+             * P_1 (start) or after P_2 (end), as the projection pass does. */
+            double black[SWEEP_MAX_VERTICES][2];
+            for (int i = 0; i < n; i++)
+                for (int c = 0; c < 2; c++)
+                    black[i][c] = start ? 2.0 * s.a[i][c] - s.b[i][c] : 2.0 * s.b[i][c] - s.a[i][c];
+            const double(*from)[2] = start ? CONST2(black) : CONST2(s.a);
+            const double(*to)[2] = start ? CONST2(s.b) : CONST2(black);
+            const double(*end_a)[2] = start ? CONST2(black) : CONST2(s.b);
+            const double(*end_b)[2] = start ? CONST2(s.a) : CONST2(black);
+            double coef[3], coef_end[3], wa, wb, we, unused;
+            double phi_a = rng_uniform(0.2, 2.0), phi_b = rng_uniform(0.2, 2.0);
+            sweep_area_quadratic(CONST2(s.a), CONST2(s.b), n, coef);
+            sweep_area_quadratic(end_a, end_b, n, coef_end);
+            if (sweep_weights(phi_a, phi_b, coef, &wa, &wb) != 0 ||
+                sweep_weights(start ? 0.0 : phi_b, start ? phi_a : 0.0, coef_end,
+                              start ? &unused : &we, start ? &we : &unused) != 0)
+                continue; /* a singular side is deposited another way (sweeps.comp) */
+            double rw_a[4], rw_b[4];
+            sweep_record_weights(start ? SWEEP_PART_START : SWEEP_PART_END, wa, wb, we, rw_a, rw_b);
+            for (int k = 0; k < 40; k++) {
+                double x[2], m[4], i0, i1, e0, e1;
+                pick_point(&s, k, x);
+                sweep_coverage_split(x, from, to, n, m);
+                sweep_coverage(x, CONST2(s.a), CONST2(s.b), n, &i0, &i1);
+                sweep_coverage(x, end_a, end_b, n, &e0, &e1);
+                double got_a = 0.0, got_b = 0.0;
+                for (int c = 0; c < 4; c++) got_a += rw_a[c] * m[c], got_b += rw_b[c] * m[c];
+                /* start: c_a is P_1's colour (the black end's side b and the sweep's side a);
+                 * end: c_b is P_2's (the sweep's side b and the black end's side a). */
+                double want_a = start ? we * e1 + wa * i0 : wa * i0;
+                double want_b = start ? wb * i1 : wb * i1 + we * e0;
+                double scale = 0.5 * (wa + wb + we);
+                double err = fmax(fabs(got_a - want_a), fabs(got_b - want_b)) / scale;
+                worst = fmax(worst, err);
+                points++;
+                inside += want_a + want_b > 0.0;
+                if (err > 1e-9) {
+                    fails++;
+                    fprintf(stderr, "merged %s %s n=%d x=(%g, %g): (%.12g, %.12g) apart (%.12g, "
+                            "%.12g)\n", start ? "start" : "end", kind_names[kind], n, x[0], x[1],
+                            got_a, got_b, want_a, want_b);
+                }
+            }
+        }
+    printf("merged records vs their two sweeps: %d points (%d covered), worst %.2e of the weights\n",
+           points, inside, worst);
+    CHECK(fails == 0);
+    CHECK(points >= 1000 && inside >= points / 4);
+}
+
 /* Repeated vertices carrying rounding noise (1e-15 of the extent, far below the coincidence
  * tolerance): an edge of noise has a random direction and, if it were not skipped, would cut
  * the plane through the vertex in half. The brute force sees the true tiny edge. */
@@ -685,6 +777,8 @@ int main(int argc, char **argv)
     test_orientation();
     test_coverage_brute();
     test_one_pass();
+    test_split_brute();
+    test_merged_records();
     test_noisy_repeats();
     test_translation_exact();
     test_exact_cases();
