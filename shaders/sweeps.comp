@@ -229,9 +229,22 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
 // The sweep's edges for its fragments (sweep_edge_affine), turned by its orientation
 // (sweep_edge_oriented), 2 vec4 each at its hull_first; all dead when its tolerance is not
 // finite, so that it covers nothing.
+// How far rounding may have moved the record's plane vertices: they come from float rays
+// (project.comp) from the casters, near the anchor, to the plane, so their error grows with
+// where they land and with the plane's distance from the anchor, whatever the polygon's size;
+// the black ends' extrapolation (2 P - Q) triples it. An edge shorter than this has a random
+// direction and would cut the plane through its vertex: it must be dead, like one shorter than
+// the coincidence tolerance. GPU_PLANE_NOISE_ULPS of the coordinates' magnitude bounds it.
+float plane_noise(float reach)
+{
+    vec2 o = abs(g_origin);
+    return GPU_PLANE_NOISE_ULPS * 1.1920929e-7 *
+           (max(o.x, o.y) + reach + abs(pc.plane_normal.w));
+}
+
 void write_edges(gpu_sweep rec, uint v)
 {
-    float reach = sweep_reach(v), tol = sweep_tolerance(v);
+    float reach = sweep_reach(v), tol = max(sweep_tolerance(v), plane_noise(reach));
     bool ok = tol < 3.0e38;
     for (uint i = 0u; i < v; i++) {
         sweep_edge e = sweep_edge(vec4(0.0), vec4(0.0));

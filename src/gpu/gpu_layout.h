@@ -103,6 +103,12 @@
  * are drawn flat per sample, as in discrete mode. */
 #define GPU_SWEEP_MAX_VERTICES 64
 
+/* Plane vertices' rounding, in float ulps of their coordinates' magnitude (sweeps.comp,
+ * plane_noise): edges shorter than that are dead. Each vertex is a float ray's foot, a few ulps
+ * of the distances it spans; an edge is a difference of two, and a black end's vertex
+ * 2 P - Q triples its error. */
+#define GPU_PLANE_NOISE_ULPS 32.0
+
 /* Float tolerance of a zero area: an area at most this times the squared size of its polygon
  * is a focus (a point or a segment), whose flux is splatted into the pixel holding the mean of
  * its vertices so that no energy is lost (the rule of src/gpu/sweep.h). */
