@@ -4,6 +4,7 @@
 fs = import('fs')
 shader_sources = [
   'project.comp',
+  'ends.comp',
   'sweeps.comp',
   'compact.comp',
   'caustic.vert',

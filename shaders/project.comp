@@ -1,7 +1,8 @@
 // Projection (DESIGN §5): one invocation per batch vertex ray. Intersects the ray with the
 // plane and stores its plane coordinates in the batch's slot for its sample; the first and
 // last samples also write the virtual black ends, extrapolated vertex by vertex:
-// P_0 = 2 P_1 - P_2 and P_{S+1} = 2 P_S - P_{S-1} (paper §5.2, Eq. 1 and 2).
+// P_0 = 2 P_1 - P_2 and P_{S+1} = 2 P_S - P_{S-1} (paper §5.2, Eq. 1 and 2), which ends.comp
+// then replaces where their sweeps would not stay convex.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 

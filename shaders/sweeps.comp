@@ -356,6 +356,21 @@ sweep_plan plan_sweep(gpu_batch b, uint j)
 // joined record's parts all are.
 bool joinable(sweep_plan p) { return p.phi != vec2(0.0) && !p.small && !p.sub; }
 
+// Whether the batch's virtual black end at its start (or its far end) was extrapolated vertex
+// by vertex (project.comp, black_end), so that its sweep extends the one beside it. 2 P - Q
+// rounds once however it is compiled (2 P is exact), so the test is exact.
+bool vertexwise_end(gpu_batch b, bool start)
+{
+    uint v = b.vertex_count, last = b.sample_count;
+    uint end = b.plane_first + (start ? 0u : (last + 1u) * v);
+    uint near = b.plane_first + (start ? 1u : last) * v;
+    uint far = b.plane_first + (start ? 2u : last - 1u) * v;
+    for (uint i = 0u; i < v; i++)
+        if (plane_vertex(end + i) != 2.0 * plane_vertex(near + i) - plane_vertex(far + i))
+            return false;
+    return true;
+}
+
 // A sweep record (analytic or blend) from its plan p (analytic mode only): joined, deposited
 // by its partner, or on its own. Every analytic one that keeps its hull takes the same code
 // after its vertices are chosen: a CPU device runs each copy of a branch's code for all the
@@ -368,7 +383,7 @@ void build_sweep(uint r, gpu_batch b, uint j, sweep_plan p, inout gpu_sweep rec)
     uint pair = j <= 1u ? 0u : last - 1u, mate = j == pair ? pair + 1u : pair;
     bool ends = j <= 1u ? last >= 2u : last >= 3u && j + 1u >= last;
     bool joined = pc.mode == GPU_MODE_ANALYTIC && ends && joinable(p) &&
-                  joinable(plan_sweep(b, mate));
+                  joinable(plan_sweep(b, mate)) && vertexwise_end(b, pair == 0u);
     if (joined && (pair == 0u ? j == 1u : j == pair)) {
         draws[r] = uvec4(0u, 0u, 0u, first_instance(r)); // the sweep, in its black end's record
         return;

@@ -54,7 +54,7 @@ typedef struct gpu_pipelines {
     VkPipelineLayout layout;
     VkDescriptorPool pool;
     VkDescriptorSet set;
-    VkPipeline project, sweeps, compact; /* compute */
+    VkPipeline project, ends, sweeps, compact; /* compute */
     VkPipeline caustic, caustic_flip, caustic_pixel, fill, direct; /* graphics */
 } gpu_pipelines;
 

@@ -13,6 +13,7 @@
 #include "direct.vert.h"
 #include "fill.frag.h"
 #include "project.comp.h"
+#include "ends.comp.h"
 #include "compact.comp.h"
 #include "sweeps.comp.h"
 
@@ -219,6 +220,8 @@ cx_status gpu_pipelines_create(const vk_context *ctx, gpu_pipelines *p, int poin
     cx_status s = CX_OK;
     if (create_compute(ctx, p, project_comp_spv, sizeof project_comp_spv, "project.comp",
                        &p->project, d) != CX_OK ||
+        create_compute(ctx, p, ends_comp_spv, sizeof ends_comp_spv, "ends.comp", &p->ends, d) !=
+            CX_OK ||
         create_compute(ctx, p, compact_comp_spv, sizeof compact_comp_spv, "compact.comp",
                        &p->compact, d) != CX_OK ||
         create_graphics(ctx, p, CODE(caustic_vert_spv), CODE(caustic_frag_spv), &spec, FAN,
@@ -247,7 +250,7 @@ void gpu_pipelines_destroy(const vk_context *ctx, gpu_pipelines *p)
 {
     if (ctx->device) {
         VkPipeline pipelines[] = {p->direct,  p->fill,   p->caustic_pixel, p->caustic_flip,
-                                  p->caustic, p->compact, p->sweeps, p->project};
+                                  p->caustic, p->compact, p->sweeps, p->ends, p->project};
         for (size_t k = 0; k < sizeof pipelines / sizeof pipelines[0]; k++)
             if (pipelines[k])
                 vkDestroyPipeline(ctx->device, pipelines[k], NULL);

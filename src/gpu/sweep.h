@@ -186,6 +186,21 @@ int sweep_hull(const double (*pa)[2], const double (*pb)[2], int n, double (*out
  * ones (sweeps.comp, enclose_hull). */
 int sweep_hull_rectangle(const double (*hull)[2], int h, double (*out)[2]);
 
+/* The virtual black end beside an end sample's polygon `near`, away from its neighbour `far`
+ * (paper §5.2, Eq. 1 and 2), written to out: extrapolated vertex by vertex, 2 near − far, where
+ * the sweep between near and that keeps every polygon convex and of one orientation
+ * (sweep_extrapolation_convex); else near moved on by its mean's step from far, a translation,
+ * whose sweep always does. Matched polygons whose edges turn from one sample to the next
+ * extrapolate to polygons that cross themselves; their edges no longer bound them, so the
+ * coverage would miss what the weights count. Returns 1 for the first kind (a record may then
+ * join the black end to the sweep it extends), 0 for a translation. The projection pass
+ * (shaders/project.comp, black_end) is its float twin. */
+int sweep_black_end(const double (*near)[2], const double (*far)[2], int n, double (*out)[2]);
+/* Whether the sweep from near to 2 near − far keeps its polygons convex and of one
+ * orientation: both ends have one orientation, and each vertex's turn, a quadratic in t, stays
+ * ≥ 0 on [0, 1] (to 1e-9 of the squared size; the float twin allows 1e-5). */
+int sweep_extrapolation_convex(const double (*near)[2], const double (*far)[2], int n);
+
 /* The parts a draw record is made of (sweep_record_weights). */
 #define SWEEP_PART_WHOLE 0 /* one sweep, P_a to P_b */
 #define SWEEP_PART_START 1 /* the virtual black start P_0 = 2P_1 − P_2 and the sweep P_1 to P_2 */

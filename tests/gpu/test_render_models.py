@@ -6,7 +6,8 @@ must match the traced flux of the beams inside the rendered extent: between
 extent_flux · (1 − tol) and (extent_flux + partial_flux) · (1 + tol), for analytic, discrete
 and blend:8 at the default 528×491, within tol = 0.5 %. (Flat polygons and small records are
 deposited by exact pixel coverage and larger sweeps at jittered points, so neither pixel-sized
-facets nor edges along the pixel grid bias the sum.) The images must be finite (nonfinite_pixels = 0), the PNG, PFM
+facets nor edges along the pixel grid bias the sum.) Analytic must deposit what blend:64
+deposits (0.5 %) in one extent on a strongly dispersive gem. The images must be finite (nonfinite_pixels = 0), the PNG, PFM
 and EXR files must exist with their magic numbers, bad sizes exit 2 with one line, and a GPU allocation that
 fails exits 1 with one line and leaks nothing.
 
@@ -55,6 +56,25 @@ for model, tol in TOLERANCE.items():
               f"commands for {s['draws']} records")
         if model == "brilliant" and mode != "blend:8":
             check(s["draw_commands"] < s["draws"] / 4, f"{model} {mode}: runs not drawn together")
+
+# Analytic against blend:64 where the dispersion is strong (rutile): the two deposit each
+# sweep's flux over the same polygons, so in one extent they must agree however much of the
+# rainbows it cuts. Matched polygons whose edges turn between samples extrapolate, vertex by
+# vertex, to virtual black ends that cross themselves, whose edges no longer bound them; a
+# sweep to one of those lost 3 % of the image's flux here (project.comp, black_end).
+flux = {}
+for mode in ("analytic", "blend:64"):
+    stats = os.path.join(out, f"render_rutile_{mode.replace(':', '')}.json")
+    p = render(os.path.join(models, "brilliant.gltf"), "--material", "rutile", "--direct", "off",
+               "--integrate", mode, "--extent", "-0.08,-0.08,0.08,0.08", "--width", "800",
+               "--height", "800", "--stats", stats)
+    check(p.returncode == 0, f"rutile {mode}: exit {p.returncode}: {p.stderr.strip()}")
+    if p.returncode == 0:
+        flux[mode] = json.load(open(stats))["image_flux"]
+if len(flux) == 2:
+    print(f"rutile: analytic/blend:64 - 1 = {flux['analytic'] / flux['blend:64'] - 1:+.5f}")
+    check(abs(flux["analytic"] / flux["blend:64"] - 1) <= 0.005,
+          f"rutile: analytic {flux['analytic']} against blend:64 {flux['blend:64']}")
 
 png, pfm, exr = (os.path.join(out, "render_prism." + e) for e in ("png", "pfm", "exr"))
 p = render(os.path.join(models, "prism.gltf"), "-o", png, "--pfm", pfm, "--exr", exr,

@@ -396,6 +396,67 @@ static void test_energy(void)
     }
 }
 
+/* The black end of a matched pair (sweep_black_end) deposits its sample's half flux exactly:
+ * over random pairs, and over a pair from the brilliant in rutile (--material rutile), whose
+ * edges turn so much between the two samples that the vertex-by-vertex extrapolation crosses
+ * itself and its sweep deposits a tenth of what it should. */
+static double black_end_energy(const double (*black)[2], const double (*near)[2], int n, int g)
+{
+    sweep_case e = {.n = n};
+    memcpy(e.a, black, sizeof(double) * 2 * (size_t)n);
+    memcpy(e.b, near, sizeof(double) * 2 * (size_t)n);
+    double coef[3], wa, wb;
+    sweep_area_quadratic(CONST2(e.a), CONST2(e.b), n, coef);
+    if (sweep_weights(0.0, 1.0, coef, &wa, &wb) != 0) return NAN;
+    return grid_energy(&e, wa, wb, g);
+}
+
+static void test_black_end(void)
+{
+    int kept = 0, moved = 0, fails = 0;
+    static const sweep_kind kinds[] = {KIND_TRANSLATE, KIND_ROTATE, KIND_SCALE, KIND_AFFINE,
+                                       KIND_MINKOWSKI};
+    for (int r = 0; r < 20; r++) {
+        sweep_case s;
+        make_case(&s, kinds[r % 5]);
+        double out[SWEEP_MAX_VERTICES][2];
+        int vertexwise = sweep_black_end(CONST2(s.b), CONST2(s.a), s.n, out);
+        if (vertexwise)
+            for (int i = 0; i < s.n; i++)
+                CHECK(out[i][0] == 2.0 * s.b[i][0] - s.a[i][0] &&
+                      out[i][1] == 2.0 * s.b[i][1] - s.a[i][1]);
+        kept += vertexwise, moved += !vertexwise;
+        double e = black_end_energy(CONST2(out), CONST2(s.b), s.n, 400);
+        if (isnan(e)) continue;
+        if (fabs(e - 0.5) > 1e-3) {
+            fails++;
+            fprintf(stderr, "black end %s: energy %.6f of 0.5\n", kind_names[kinds[r % 5]], e);
+        }
+    }
+    static const double near[6][2] = {
+        {0.053797655227796212, 0.01574828904858451}, {0.052834477903204502, 0.015450652340343971},
+        {0.052362672536168553, 0.015245597839944581}, {0.05318052022347447, 0.015394411302546714},
+        {0.05318052022347447, 0.015394411302546714}, {0.053797655227796212, 0.01574828904858451}};
+    static const double far[6][2] = {
+        {0.031608274684279139, 0.0081861379181832981}, {0.031247365290147031, 0.008080985222320515},
+        {0.030483041105253402, 0.0077077943382437928}, {0.030483041105253402, 0.0077077943382437928},
+        {0.031057856949055086, 0.0077995120082751841}, {0.031608274684279139, 0.0081861379181832981}};
+    double naive[6][2], out[6][2];
+    for (int i = 0; i < 6; i++)
+        for (int c = 0; c < 2; c++) naive[i][c] = 2.0 * near[i][c] - far[i][c];
+    CHECK(sweep_extrapolation_convex(near, far, 6) == 0);
+    CHECK(sweep_black_end(near, far, 6, out) == 0);
+    /* a long, thin sweep: a fine grid */
+    double e_naive = black_end_energy(CONST2(naive), near, 6, 2000);
+    double e = black_end_energy(CONST2(out), near, 6, 2000);
+    printf("black ends: %d extrapolated, %d moved; rutile pair: %.4f of 0.5 extrapolated, %.6f "
+           "moved\n", kept, moved, e_naive, e);
+    CHECK(fails == 0);
+    CHECK(kept > 0);
+    CHECK(e_naive < 0.4);
+    CHECK_NEAR(e, 0.5, 1e-3);
+}
+
 /* Discrete mode: a flat polygon of irradiance Φ / A deposits Φ. */
 static void test_discrete_flat(void)
 {
@@ -784,6 +845,7 @@ int main(int argc, char **argv)
     test_exact_cases();
     test_weights();
     test_energy();
+    test_black_end();
     test_discrete_flat();
     test_hull();
     test_hull_rectangle();
