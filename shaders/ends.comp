@@ -53,8 +53,8 @@ void black_end(gpu_batch b, uint end, uint near, uint far)
     uint v = b.vertex_count, base = b.plane_first;
     vec2 step = vec2(0.0);
     for (uint k = 0u; k < v; k++) {
-        g_near[k] = plane[base + near * v + k];
-        g_far[k] = plane[base + far * v + k];
+        g_near[k] = plane_vertex(base + near * v + k);
+        g_far[k] = plane_vertex(base + far * v + k);
         step += g_near[k] - g_far[k];
     }
     if (extrapolation_convex(v)) return; // project.comp's stands
