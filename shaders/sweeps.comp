@@ -226,9 +226,6 @@ void build_flat(uint r, gpu_batch b, uint s, inout gpu_sweep rec)
     }
 }
 
-// The sweep's edges for its fragments (sweep_edge_affine), turned by its orientation
-// (sweep_edge_oriented), 2 vec4 each at its hull_first; all dead when its tolerance is not
-// finite, so that it covers nothing.
 // How far rounding may have moved the record's plane vertices: they come from float rays
 // (project.comp) from the casters, near the anchor, to the plane, so their error grows with
 // where they land and with the plane's distance from the anchor, whatever the polygon's size;
@@ -242,6 +239,9 @@ float plane_noise(float reach)
            (max(o.x, o.y) + reach + abs(pc.plane_normal.w));
 }
 
+// The sweep's edges for its fragments (sweep_edge_affine), turned by its orientation
+// (sweep_edge_oriented), 2 vec4 each at its hull_first; all dead when its tolerance is not
+// finite, so that it covers nothing.
 void write_edges(gpu_sweep rec, uint v)
 {
     float reach = sweep_reach(v), tol = max(sweep_tolerance(v), plane_noise(reach));
@@ -321,7 +321,8 @@ bool shares(gpu_batch b, uint s)
 // P_0 and P_2, with one pass over its edges per pixel where two overlapping hulls took one
 // each; record 1 draws nothing. The same at the far end (records S - 1 and S, record S drawing,
 // SWEEP_PART_END), for S >= 3 (with 2 samples record 1 takes part in the start). Only where
-// both records are plain analytic sweeps, so every other case is built as it is alone.
+// both records are plain analytic sweeps and the black end was extrapolated (ends.comp
+// translates some), so every other case is built as it is alone.
 
 // What an analytic record is, found once per record with the tests that decide how it is
 // built (build_sweep), so that no test is made twice.
@@ -357,7 +358,8 @@ sweep_plan plan_sweep(gpu_batch b, uint j)
 bool joinable(sweep_plan p) { return p.phi != vec2(0.0) && !p.small && !p.sub; }
 
 // Whether the batch's virtual black end at its start (or its far end) was extrapolated vertex
-// by vertex (project.comp, black_end), so that its sweep extends the one beside it. 2 P - Q
+// by vertex (project.comp; ends.comp translates it where that would not stay convex), so that
+// its sweep extends the one beside it. 2 P - Q
 // rounds once however it is compiled (2 P is exact), so the test is exact.
 bool vertexwise_end(gpu_batch b, bool start)
 {

@@ -3,6 +3,8 @@
  * vertex loads (SWEEP_VERTEX_A/B) and in its float tolerances. */
 #include "gpu/sweep.h"
 
+#include "common/blend_convex.h"
+
 #include <math.h>
 
 static double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
@@ -415,28 +417,7 @@ int sweep_extrapolation_convex(const double (*near)[2], const double (*far)[2], 
     double e[SWEEP_MAX_VERTICES][2];
     for (int i = 0; i < n; i++)
         for (int c = 0; c < 2; c++) e[i][c] = 2.0 * near[i][c] - far[i][c];
-    double area_a = 0.0, area_b = 0.0, ext = 0.0;
-    for (int k = 1; k + 1 < n; k++) {
-        area_a += cross2(e[k][0] - e[0][0], e[k][1] - e[0][1], e[k + 1][0] - e[0][0],
-                         e[k + 1][1] - e[0][1]);
-        area_b += cross2(near[k][0] - near[0][0], near[k][1] - near[0][1],
-                         near[k + 1][0] - near[0][0], near[k + 1][1] - near[0][1]);
-        ext = max2(ext, max2(fabs(e[k][0] - e[0][0]) + fabs(e[k][1] - e[0][1]),
-                             fabs(near[k][0] - near[0][0]) + fabs(near[k][1] - near[0][1])));
-    }
-    if (area_a * area_b < 0.0) return 0;
-    double sigma = area_a + area_b < 0.0 ? -1.0 : 1.0, tol = 1e-9 * ext * ext;
-    for (int j = 0; j < n; j++) {
-        int j1 = (j + 1) % n, j2 = (j + 2) % n;
-        double a0x = e[j1][0] - e[j][0], a0y = e[j1][1] - e[j][1];
-        double a1x = e[j2][0] - e[j1][0], a1y = e[j2][1] - e[j1][1];
-        double b0x = near[j1][0] - near[j][0], b0y = near[j1][1] - near[j][1];
-        double b1x = near[j2][0] - near[j1][0], b1y = near[j2][1] - near[j1][1];
-        double t0 = sigma * cross2(a0x, a0y, a1x, a1y), t2 = sigma * cross2(b0x, b0y, b1x, b1y);
-        double t1 = sigma * 0.5 * (cross2(a0x, a0y, b1x, b1y) + cross2(b0x, b0y, a1x, a1y));
-        if (t0 < -tol || t2 < -tol || t1 < -sqrt(max2(t0, 0.0) * max2(t2, 0.0)) - tol) return 0;
-    }
-    return 1;
+    return blend_convex(&e[0][0], &near[0][0], n);
 }
 
 int sweep_black_end(const double (*near)[2], const double (*far)[2], int n, double (*out)[2])

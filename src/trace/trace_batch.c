@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/blend_convex.h"
 #include "trace/trace_internal.h"
 
 /* Edge directions are compared by a pseudo-angle: a monotone map of the angle onto [0, 4)
@@ -308,47 +309,6 @@ static void match_vertices(const int32_t *beam_labels, int n, const cycle *m, in
     }
 }
 
-static double cross2(const double *a, const double *b)
-{
-    return a[0] * b[1] - a[1] * b[0];
-}
-
-/* Plain comparisons: fmax is a library call here, and this runs for every pair of samples. */
-static inline double max2(double a, double b)
-{
-    return a > b ? a : b;
-}
-
-/* True when every polygon (1 − t)A + tB, t ∈ [0, 1], is convex. Each turn of the blend is a
- * quadratic in t with Bernstein coefficients b0 = A's turn, b2 = B's turn and b1 their mixed
- * term; it stays ≥ 0 on [0, 1] iff b0, b2 ≥ 0 and b1 ≥ −√(b0 b2). Zero-length edges give
- * zero turns, which count as convex. */
-static bool blend_convex(const double *a, const double *b, int m)
-{
-    double area_a = 0.0, area_b = 0.0, ext = 0.0;
-    for (int i = 0; i < m; i++) {
-        int j = (i + 1) % m;
-        area_a += cross2(a + 2 * i, a + 2 * j);
-        area_b += cross2(b + 2 * i, b + 2 * j);
-        ext = max2(ext, max2(fabs(a[2 * i] - a[0]) + fabs(a[2 * i + 1] - a[1]),
-                             fabs(b[2 * i] - b[0]) + fabs(b[2 * i + 1] - b[1])));
-    }
-    if (area_a * area_b < 0.0)
-        return false;
-    double sigma = area_a + area_b < 0.0 ? -1.0 : 1.0, tol = 1e-9 * ext * ext;
-    for (int i = 0; i < m; i++) {
-        int j = (i + 1) % m, k = (i + 2) % m;
-        double ea0[2] = {a[2 * j] - a[2 * i], a[2 * j + 1] - a[2 * i + 1]};
-        double ea1[2] = {a[2 * k] - a[2 * j], a[2 * k + 1] - a[2 * j + 1]};
-        double eb0[2] = {b[2 * j] - b[2 * i], b[2 * j + 1] - b[2 * i + 1]};
-        double eb1[2] = {b[2 * k] - b[2 * j], b[2 * k + 1] - b[2 * j + 1]};
-        double b0 = sigma * cross2(ea0, ea1), b2 = sigma * cross2(eb0, eb1);
-        double b1 = sigma * 0.5 * (cross2(ea0, eb1) + cross2(eb0, ea1));
-        if (b0 < -tol || b2 < -tol || b1 < -sqrt(max2(b0, 0.0) * max2(b2, 0.0)) - tol)
-            return false;
-    }
-    return true;
-}
 
 /* The matched polygons of a batch in 2-D, into flat: on the receiving plane when every beam
  * reaches it (that is where the GPU blends them), else on the exit face. (pu, pw) is the
