@@ -361,11 +361,12 @@ void sweep_span_split4(vec4 lo, vec4 hi, vec4 hole_lo, vec4 hole_hi, inout vec4 
 
 // sweep_coverage_edges_split at the four points (xs[k], ys[k]) of one sweep, in one pass over
 // its edges: each edge is loaded once for the four. Point k's split moments are (m0[k], m1[k],
-// m2[k], m3[k]), what sweep_coverage_edges_split gives that point alone. The sweep's orientation (sweep_orientation)
-// must be given, and the edges turned by it (sweep_edge_oriented): then only the positive
-// orientation can hold a point, and only it is tested; where the polygon flips (orientation
-// 0) every point takes the general walk. An includer that defines SWEEP_BOTH_ORIENTATIONS
-// gets the form that tests both, whatever the orientation, for sweeps that flip.
+// m2[k], m3[k]), what sweep_coverage_edges_split gives that point alone. The sweep's
+// orientation (sweep_orientation) must be given, and the edges turned by it
+// (sweep_edge_oriented): then only the positive orientation can hold a point, and only it is
+// tested; where the polygon flips (orientation 0) every point takes the general walk. An
+// includer that defines SWEEP_BOTH_ORIENTATIONS gets the form that tests both, whatever the
+// orientation, for sweeps that flip.
 void sweep_coverage_edges4(vec4 xs, vec4 ys, uint n, float tol, float reach, float orientation,
                            out vec4 m0, out vec4 m1, out vec4 m2, out vec4 m3)
 {
@@ -452,10 +453,16 @@ vec4 sweep_coverage_split_tol(vec2 x, uint n, float tol)
     return sweep_coverage_edges_split(x, n, tol, sweep_reach(n));
 }
 
-vec2 sweep_coverage_tol(vec2 x, uint n, float tol) { return sweep_fold(sweep_coverage_split_tol(x, n, tol)); }
+vec2 sweep_coverage_tol(vec2 x, uint n, float tol)
+{
+    return sweep_fold(sweep_coverage_split_tol(x, n, tol));
+}
 
 // The split moments: (∫ (1 − t), ∫ t) over T ∩ [0, 1/2] and over T ∩ [1/2, 1].
-vec4 sweep_coverage_split(vec2 x, uint n) { return sweep_coverage_split_tol(x, n, sweep_tolerance(n)); }
+vec4 sweep_coverage_split(vec2 x, uint n)
+{
+    return sweep_coverage_split_tol(x, n, sweep_tolerance(n));
+}
 
 // (i0, i1) = (∫_T (1 − t) dt, ∫_T t dt), T = { t in [0, 1] : x in P(t) }.
 vec2 sweep_coverage(vec2 x, uint n) { return sweep_fold(sweep_coverage_split(x, n)); }

@@ -415,7 +415,8 @@ static void record_compute(const gpu_renderer *r, VkCommandBuffer cmd, const gpu
                                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
     dispatch(r, cmd, p->project, plan->vertex_count);
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, reads | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+               reads | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     dispatch(r, cmd, p->ends, plan->batch_count); /* the black ends that extrapolation spoils */
     vk_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, reads);

@@ -153,6 +153,13 @@ static void sweep_interval_split(double u, double v, double m[4])
     m[3] += 0.5 * late * (w + v);
 }
 
+/* The split moments (m0, m1, m2, m3) folded into (i0, i1) = (m0 − m1, m1). */
+static void sweep_fold(const double m[4], double *i0, double *i1)
+{
+    *i0 = m[0] - m[1];
+    *i1 = m[1];
+}
+
 void sweep_coverage_pieces_split(const double x[2], const sweep_edge *edges, int n, double m[4])
 {
     m[0] = m[1] = m[2] = m[3] = 0.0;
@@ -183,8 +190,7 @@ void sweep_coverage_pieces(const double x[2], const sweep_edge *edges, int n, do
 {
     double m[4];
     sweep_coverage_pieces_split(x, edges, n, m);
-    *i0 = m[0] - m[1];
-    *i1 = m[1];
+    sweep_fold(m, i0, i1);
 }
 
 /* The part of [0, 1] one edge allows for one orientation, given which of its pieces [0, r1],
@@ -269,8 +275,7 @@ void sweep_coverage_edges(const double x[2], const sweep_edge *edges, int n, dou
 {
     double m[4];
     sweep_coverage_edges_split(x, edges, n, m);
-    *i0 = m[0] - m[1];
-    *i1 = m[1];
+    sweep_fold(m, i0, i1);
 }
 
 void sweep_edges_build(const double (*pa)[2], const double (*pb)[2], int n, double tol,
@@ -297,8 +302,7 @@ void sweep_coverage_tol(const double x[2], const double (*pa)[2], const double (
 {
     double m[4];
     sweep_coverage_split_tol(x, pa, pb, n, tol, m);
-    *i0 = m[0] - m[1];
-    *i1 = m[1];
+    sweep_fold(m, i0, i1);
 }
 
 void sweep_coverage_split(const double x[2], const double (*pa)[2], const double (*pb)[2], int n,
@@ -542,8 +546,7 @@ void sweep_coverage_brute(const double x[2], const double (*pa)[2], const double
 {
     double m[4];
     sweep_coverage_brute_split(x, pa, pb, n, steps, m);
-    *i0 = m[0] - m[1];
-    *i1 = m[1];
+    sweep_fold(m, i0, i1);
 }
 
 /* Lexicographic order (x, then y) for the monotone chain. */
